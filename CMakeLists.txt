@@ -1,0 +1,52 @@
+# skyray: 3D-LiDAR-aided GNSS NLOS mitigation (Wen & Hsu). Apache-2.0.
+cmake_minimum_required(VERSION 3.25)
+project(skyray VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SKYRAY_HOST "Build host-side parts (ports, CLI, tests)" ON)
+option(SKYRAY_TESTS "Build unit and real-data tests" ON)
+option(SKYRAY_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(SKYRAY_BENCH "Build Google Benchmark targets" ON)
+option(SKYRAY_SANITIZE "Build everything with ASan+UBSan" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+# One place for the warning policy (KISS-ICP style): project code is -Werror,
+# third-party headers come in as SYSTEM so their warnings never block us.
+function(skyray_target_options target)
+  target_compile_options(${target} PRIVATE
+    -Wall -Wextra -Wconversion -Wshadow -Werror
+    # Float results must not depend on optimisation choices (PX4-ECL lesson).
+    -fno-associative-math -ffp-contract=off)
+endfunction()
+
+# Core and HAL are built the way the ECU builds them: no exceptions, no RTTI.
+function(skyray_embedded_options target)
+  skyray_target_options(${target})
+  target_compile_options(${target} PRIVATE -fno-exceptions -fno-rtti)
+endfunction()
+
+if(SKYRAY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_subdirectory(core)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/hal/CMakeLists.txt)
+  add_subdirectory(hal)
+endif()
+if(SKYRAY_HOST)
+  add_subdirectory(ports)
+  if(SKYRAY_TESTS OR SKYRAY_FUZZ OR SKYRAY_BENCH)
+    enable_testing()
+    add_subdirectory(tests)
+  endif()
+endif()

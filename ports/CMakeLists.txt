@@ -1,0 +1,1 @@
+# ports/: platform code (POSIX files, RINEX, outputs, the host CLI). May allocate.

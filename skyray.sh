@@ -1,0 +1,120 @@
+#!/usr/bin/env bash
+# skyray: one entry point for set-up, build, demo, tests and benchmarks.
+#   ./skyray.sh demo    install what is missing, build, run the main job on bundled data
+#   ./skyray.sh test    install what is missing, build, run every test (unit, real data,
+#                       ASan+UBSan build, fuzzers for a bounded time)
+#   ./skyray.sh build   build only (into build/)
+#   ./skyray.sh bench   build and run the benchmarks (build/bench/summary.json)
+set -euo pipefail
+cd "$(dirname "$0")"
+ROOT=$(pwd)
+JOBS=${SKYRAY_JOBS:-$(nproc)}
+FUZZ_SECONDS=${SKYRAY_FUZZ_SECONDS:-20}
+export SKYRAY_SHARED_DATA=${SKYRAY_SHARED_DATA:-$ROOT/../shared/data}
+
+# Debian packages the project needs (build, tests, reference tools, cross targets).
+PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
+          libccd-dev clang libclang-rt-14-dev rtklib python3)
+
+log() { printf '\033[1m[skyray]\033[0m %s\n' "$*" >&2; }
+
+install_deps() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+  done
+  if ((${#missing[@]})); then
+    log "installing Debian packages: ${missing[*]}"
+    local sudo=""
+    [ "$(id -u)" -ne 0 ] && sudo="sudo"
+    $sudo env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+    $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  fi
+}
+
+configure_build() {  # dir, extra cmake args...
+  local dir=$1; shift
+  cmake -S "$ROOT" -B "$dir" -G Ninja "$@" >/dev/null
+  cmake --build "$dir" -j "$JOBS"
+}
+
+build() { configure_build build -DCMAKE_BUILD_TYPE=RelWithDebInfo; }
+
+shared_data_check() {
+  if [ ! -d "$SKYRAY_SHARED_DATA" ]; then
+    log "!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!"
+    log "!! shared data folder $SKYRAY_SHARED_DATA is absent: the REAL-DATA tests"
+    log "!! (label 'realdata': RTKLIB comparisons, decoder references) DID NOT RUN."
+    log "!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!"
+    if [ "${CI:-}" = "true" ]; then log "CI=true and no shared data: failing"; exit 1; fi
+    return 1
+  fi
+  return 0
+}
+
+run_tests() {
+  install_deps
+  build
+  local have_data=1
+  shared_data_check || have_data=0
+  log "unit + real-data tests (build/)"
+  if ((have_data)); then
+    ctest --test-dir build --output-on-failure -j "$JOBS"
+  else
+    ctest --test-dir build --output-on-failure -j "$JOBS" -LE realdata
+  fi
+  log "sanitizer build (ASan+UBSan) of the tests (build/_asan)"
+  configure_build build/_asan -DCMAKE_BUILD_TYPE=Debug -DSKYRAY_SANITIZE=ON -DSKYRAY_BENCH=OFF
+  if ((have_data)); then
+    ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build/_asan --output-on-failure -j "$JOBS" -LE slow
+  else
+    ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build/_asan --output-on-failure -j "$JOBS" -LE 'slow|realdata'
+  fi
+  log "fuzz targets (clang libFuzzer, ${FUZZ_SECONDS}s each) (build/_fuzz)"
+  configure_build build/_fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+    -DSKYRAY_FUZZ=ON -DSKYRAY_TESTS=OFF -DSKYRAY_BENCH=OFF
+  local f
+  for f in build/_fuzz/tests/fuzz/fuzz_*; do
+    [ -x "$f" ] || continue
+    local name corpus work
+    name=$(basename "$f")
+    corpus="$ROOT/tests/fuzz/corpus/${name#fuzz_}"
+    work="build/_fuzz/work/$name"
+    rm -rf "$work"; mkdir -p "$work"
+    [ -d "$corpus" ] && cp -r "$corpus"/. "$work"/ 2>/dev/null || true
+    log "fuzzing $name"
+    "$f" -max_total_time="$FUZZ_SECONDS" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 "$work" \
+      >"build/_fuzz/$name.log" 2>&1 || { tail -50 "build/_fuzz/$name.log"; log "FUZZER $name FAILED"; exit 1; }
+    grep -E 'stat::number_of_executed_units' "build/_fuzz/$name.log" | sed "s/^/[$name] /" >&2 || true
+  done
+  log "all tests passed"
+}
+
+demo() {
+  install_deps
+  build
+  local data="$ROOT/tests/data/rtklib-test-rinex"
+  log "SPP on the bundled GSI GEONET sample (station 0759, RINEX 2.10)"
+  mkdir -p build/demo
+  ./build/skyray spp "$data/07590920.05o" "$data/07590920.05n" --weighting rtklib --gate rtklib \
+    --truth-ecef -3976219.5082,3382372.5671,3652512.9849 --out build/demo/solution.csv
+}
+
+bench() {
+  install_deps
+  configure_build build -DCMAKE_BUILD_TYPE=Release -DSKYRAY_BENCH=ON
+  mkdir -p build/bench
+  for b in build/tests/bench/bench_*; do
+    [ -x "$b" ] || continue
+    "$b" --benchmark_out="build/bench/$(basename "$b").json" --benchmark_out_format=json
+  done
+}
+
+case "${1:-}" in
+  demo) demo ;;
+  test) run_tests ;;
+  build) install_deps; build ;;
+  bench) bench ;;
+  deps) install_deps ;;
+  *) echo "usage: $0 demo|test|build|bench" >&2; exit 2 ;;
+esac
