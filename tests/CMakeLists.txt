@@ -1,0 +1,38 @@
+# Test tree. Each sub-folder with a CMakeLists.txt is picked up by its parent,
+# so parts can be added without editing shared files.
+function(skyray_add_subdirs)
+  file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+  list(SORT children)
+  foreach(child ${children})
+    if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${child} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
+      add_subdirectory(${child})
+    endif()
+  endforeach()
+endfunction()
+
+add_library(skyray_test_common INTERFACE)
+target_include_directories(skyray_test_common INTERFACE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(skyray_test_common INTERFACE
+  SKYRAY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SKYRAY_DEFAULT_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+
+if(SKYRAY_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  # skyray_add_gtest(name SOURCES a.cpp ... LIBS lib ... [LABELS realdata slow])
+  function(skyray_add_gtest name)
+    cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+    add_executable(${name} ${T_SOURCES})
+    target_link_libraries(${name} PRIVATE ${T_LIBS} skyray_test_common GTest::gtest GTest::gtest_main)
+    skyray_target_options(${name})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+  endfunction()
+  add_subdirectory(unit)
+  add_subdirectory(realdata)
+endif()
+
+add_subdirectory(fuzz)
+
+if(SKYRAY_BENCH AND NOT SKYRAY_FUZZ)
+  add_subdirectory(bench)
+endif()

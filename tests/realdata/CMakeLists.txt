@@ -1,0 +1,1 @@
+skyray_add_subdirs()
