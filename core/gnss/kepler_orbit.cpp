@@ -33,7 +33,11 @@ int sisa_index(double s) {
   if (s <= 0.5) return static_cast<int>(s / 0.01);
   if (s <= 1.0) return static_cast<int>((s - 0.5) / 0.02) + 50;
   if (s <= 2.0) return static_cast<int>((s - 1.0) / 0.04) + 75;
-  return static_cast<int>((s - 2.0) / 0.16) + 100;
+  // Above 2 m RTKLIB b34 truncates (s - 2) to whole metres before dividing by
+  // the 0.16 m step (so 3.12 m -> index 106, 2.96 m, not 107). Kept on purpose:
+  // the index only feeds the ephemeris variance, and `--weighting rtklib` must
+  // reproduce rnx2rtkp's weights.
+  return static_cast<int>(static_cast<double>(static_cast<int>(s - 2.0)) / 0.16) + 100;
 }
 
 double ura_variance_m2(GnssSystem sys, int i) {
