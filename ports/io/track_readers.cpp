@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/geo/wgs84.hpp"
 #include "ports/common/fixed_fields.hpp"
 
 namespace skyray::ports {
@@ -67,15 +68,27 @@ bool read_rtklib_pos(const std::string& path, std::vector<TrackPoint>* out, std:
   if (!in) return fail(err, path, 0, "", "cannot open file");
   std::string l;
   long ln = 0;
+  bool ecef = false;  // out-solformat=xyz
   while (std::getline(in, l)) {
     ++ln;
-    if (l.empty() || l[0] == '%') continue;
+    if (!l.empty() && l[0] == '%') {
+      if (l.find("x-ecef") != std::string::npos) ecef = true;
+      continue;
+    }
+    if (l.empty()) continue;
     const auto f = split_ws(l);
     if (f.size() < 7) return fail(err, path, ln, "", "expected week, TOW, lat, lon, height, Q, ns");
     double v[7];
     for (int k = 0; k < 7; ++k)
       if (!parse_real(f[static_cast<std::size_t>(k)], &v[k])) return fail(err, path, ln, "column " + std::to_string(k + 1), "not a number");
-    out->push_back({GnssTime::from_week_tow(static_cast<int>(v[0]), v[1]).to_seconds(), v[2], v[3], v[4]});
+    TrackPoint p{GnssTime::from_week_tow(static_cast<int>(v[0]), v[1]).to_seconds(), v[2], v[3], v[4]};
+    if (ecef) {
+      const Geodetic g = ecef_to_geodetic(Eigen::Vector3d(v[2], v[3], v[4]));
+      p.lat_deg = g.lat_rad * kRadToDeg;
+      p.lon_deg = g.lon_rad * kRadToDeg;
+      p.height_m = g.height_m;
+    }
+    out->push_back(p);
     if (q != nullptr) q->push_back(static_cast<int>(v[5]));
   }
   return true;
