@@ -14,7 +14,7 @@ export SKYRAY_SHARED_DATA=${SKYRAY_SHARED_DATA:-$ROOT/../shared/data}
 
 # Debian packages the project needs (build, tests, reference tools, cross targets).
 PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
-          libccd-dev clang libclang-rt-14-dev rtklib python3)
+          libccd-dev libyaml-cpp-dev libnanoflann-dev clang libclang-rt-14-dev rtklib librtklib-dev python3)
 
 log() { printf '\033[1m[skyray]\033[0m %s\n' "$*" >&2; }
 
@@ -110,11 +110,23 @@ bench() {
   done
 }
 
+results() {
+  install_deps
+  build
+  shared_data_check || exit 1
+  tests/tools/spp_results.sh build docs/results.md
+  { echo "# Performance"; echo; echo "## skyray spp vs rnx2rtkp (TST 2019 drive, 1760 epochs, GPS+BDS)"; echo;
+    echo "Whole-process wall time, alternating runs, produced by \`tests/tools/spp_speed.sh\`:"; echo;
+    tests/tools/spp_speed.sh build 11; } > docs/performance.md
+  log "wrote docs/results.md and docs/performance.md"
+}
+
 case "${1:-}" in
   demo) demo ;;
+  results) results ;;
   test) run_tests ;;
   build) install_deps; build ;;
   bench) bench ;;
   deps) install_deps ;;
-  *) echo "usage: $0 demo|test|build|bench" >&2; exit 2 ;;
+  *) echo "usage: $0 demo|test|build|bench|results" >&2; exit 2 ;;
 esac

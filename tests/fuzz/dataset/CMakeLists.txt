@@ -1,0 +1,1 @@
+skyray_add_fuzzer(dataset_yaml SOURCES dataset_yaml_fuzz.cpp LIBS skyray_ports)
