@@ -17,7 +17,8 @@ add_library(skyray_core STATIC
 target_include_directories(skyray_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(skyray_core PUBLIC Eigen3::Eigen)
 # Eigen must never allocate inside core: fixed-size or capped-size matrices only.
-target_compile_definitions(skyray_core PUBLIC EIGEN_NO_DEBUG EIGEN_MPL2_ONLY)
+target_compile_definitions(skyray_core PUBLIC EIGEN_NO_DEBUG EIGEN_MPL2_ONLY
+  SKYRAY_MAX_OBS_PER_EPOCH=${SKYRAY_MAX_OBS_PER_EPOCH})
 skyray_embedded_options(skyray_core)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/map/CMakeLists.txt)

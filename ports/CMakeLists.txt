@@ -8,7 +8,7 @@ add_library(skyray_ports STATIC
 target_link_libraries(skyray_ports PUBLIC skyray_core)
 skyray_target_options(skyray_ports)
 find_package(yaml-cpp REQUIRED)
-target_sources(skyray_ports PRIVATE io/solution_writer.cpp io/track_readers.cpp io/error_stats.cpp dataset/dataset_config.cpp)
+target_sources(skyray_ports PRIVATE io/solution_writer.cpp io/track_readers.cpp io/error_stats.cpp io/kml_writer.cpp dataset/dataset_config.cpp)
 target_link_libraries(skyray_ports PUBLIC yaml-cpp)
 target_include_directories(skyray_ports PUBLIC ${PROJECT_SOURCE_DIR})
 

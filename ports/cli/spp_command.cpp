@@ -13,6 +13,7 @@
 #include "ports/cli/progress.hpp"
 #include "ports/common/fixed_fields.hpp"
 #include "ports/io/error_stats.hpp"
+#include "ports/io/kml_writer.hpp"
 #include "ports/io/solution_writer.hpp"
 #include "ports/io/track_readers.hpp"
 #include "ports/rinex/rinex_nav_reader.hpp"
@@ -26,7 +27,8 @@ int usage(const char* msg) {
   std::fprintf(stderr,
                "usage: skyray spp <obs.rnx> <nav>... [--systems G,C,E,R,J] [--mask-deg 15]\n"
                "                  [--weighting rtklib|gogps] [--gate rtklib|none] [--fde N]\n"
-               "                  [--bds-klobuchar] [--pos out.pos] [--truth truth.csv | --truth-ecef x,y,z]\n"
+               "                  [--bds-klobuchar] [--pos out.pos] [--kml out.kml] [--nmea out.nmea]\n"
+               "                  [--truth truth.csv | --truth-ecef x,y,z]\n"
                "                  [--reference-pos rtklib.pos] --out solution.csv\n");
   return 2;
 }
@@ -56,7 +58,7 @@ void print_stats_row(const char* name, const ports::ErrorStats& s, int solved, i
 
 int run_spp(int argc, char** argv) {
   std::vector<std::string> positional;
-  std::string out_path, pos_path, truth_path, ref_pos_path, truth_ecef;
+  std::string out_path, pos_path, kml_path, truth_path, ref_pos_path, truth_ecef;
   SppOptions opt;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -75,6 +77,10 @@ int run_spp(int argc, char** argv) {
       const char* v = value("--pos");
       if (!v) return usage(nullptr);
       pos_path = v;
+    } else if (a == "--kml") {
+      const char* v = value("--kml");
+      if (!v) return usage(nullptr);
+      kml_path = v;
     } else if (a == "--truth") {
       const char* v = value("--truth");
       if (!v) return usage(nullptr);
@@ -152,6 +158,11 @@ int run_spp(int argc, char** argv) {
     return 2;
   }
 
+  ports::KmlWriter kml;
+  if (!kml_path.empty() && !kml.open(kml_path, positional[0])) {
+    std::fprintf(stderr, "skyray spp: %s: cannot write\n", kml_path.c_str());
+    return 2;
+  }
   const NavView view = nav.view();
   SppSolver solver(opt);
   auto epoch = std::make_unique<ObsEpoch>();
@@ -182,6 +193,7 @@ int run_spp(int argc, char** argv) {
       ++solved;
       const Geodetic g = ecef_to_geodetic(sol->pos_ecef_m);
       ours.push_back({sol->time.to_seconds(), g.lat_rad * kRadToDeg, g.lon_rad * kRadToDeg, g.height_m});
+      kml.add(g.lat_rad * kRadToDeg, g.lon_rad * kRadToDeg, g.height_m);
       ours_epoch_t.push_back(epoch->time.to_seconds());
     }
     progress.update(epochs);
@@ -189,6 +201,7 @@ int run_spp(int argc, char** argv) {
   progress.finish(epochs);
   csv.close();
   pos.close();
+  kml.close();
   std::fprintf(stderr, "skyray spp: %d epochs, %d solved -> %s\n", epochs, solved, out_path.c_str());
   if (epochs == 0) {
     std::fprintf(stderr, "skyray spp: %s: no observation epochs\n", positional[0].c_str());

@@ -54,3 +54,30 @@ TEST(Geodesy, EnuAndAzimuthElevation) {
 
 }  // namespace
 }  // namespace skyray
+
+#include "core/gnss/ionosphere.hpp"
+
+namespace skyray {
+namespace {
+
+TEST(Ionosphere, BdsKlobucharClosedFormAtZenith) {
+  // At the zenith psi = 0, the pierce point is the receiver and the slant factor is 1:
+  // I = c (5e-9 + a0 cos(2 pi (t - 50400) / A4)) with A2 = a0, A4 = b0 (BDS ICD 5.2.4.7).
+  KlobucharParams p;
+  p.alpha[0] = 2e-8;
+  p.beta[0] = 100000.0;
+  const Geodetic rx{0.3, 0.0, 10.0};  // longitude 0: local time = BDT seconds of day
+  const AzEl zen{0.0, kPi / 2};
+  // BDT 14:00 (50400 s of day) = GPST 14:00:14.
+  const GnssTime t = bdt_to_gpst(from_calendar(2019, 4, 28, 14, 0, 0.0));
+  EXPECT_NEAR(klobuchar_bds_b1i_m(t, p, rx, zen), 299792458.0 * (5e-9 + 2e-8), 1e-6);
+  const GnssTime t2 = bdt_to_gpst(from_calendar(2019, 4, 28, 18, 0, 0.0));  // 14400 s later, < A4/4
+  EXPECT_NEAR(klobuchar_bds_b1i_m(t2, p, rx, zen), 299792458.0 * (5e-9 + 2e-8 * std::cos(2 * kPi * 14400.0 / 100000.0)), 1e-6);
+  const GnssTime night = bdt_to_gpst(from_calendar(2019, 4, 28, 2, 0, 0.0));
+  EXPECT_NEAR(klobuchar_bds_b1i_m(night, p, rx, zen), 299792458.0 * 5e-9, 1e-6);
+  EXPECT_EQ(klobuchar_bds_b1i_m(t, KlobucharParams{}, rx, zen), 0.0);  // no coefficients: no model
+  EXPECT_EQ(klobuchar_bds_b1i_m(t, p, rx, AzEl{0.0, -0.1}), 0.0);
+}
+
+}  // namespace
+}  // namespace skyray
