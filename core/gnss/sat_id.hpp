@@ -9,7 +9,7 @@ enum class GnssSystem : std::uint8_t { kNone = 0, kGps, kGlonass, kGalileo, kBei
 /// Bit mask of systems, e.g. kMaskGps | kMaskBeidou.
 using SystemMask = std::uint8_t;
 constexpr SystemMask system_bit(GnssSystem s) {
-  return s == GnssSystem::kNone ? 0 : static_cast<SystemMask>(1u << (static_cast<unsigned>(s) - 1u));
+  return static_cast<SystemMask>(s == GnssSystem::kNone ? 0u : 1u << (static_cast<unsigned>(s) - 1u));
 }
 constexpr SystemMask kMaskAllSystems = 0x7F;
 
