@@ -33,15 +33,26 @@ UdpExtractResult parse_ipv4_udp(ByteReader& r, UdpDatagram& out) {
   // More-fragments bit or a non-zero offset: part of a fragmented datagram.
   if ((flags_frag & 0x2000u) != 0 || (flags_frag & 0x1FFFu) != 0) return UdpExtractResult::kFragment;
   if (proto != kIpProtoUdp) return UdpExtractResult::kNotUdp;
-  // Trust the IP total length, not the frame length (Ethernet pads short frames).
-  if (!r.seek(ip_start) || !r.can_read(total_length)) return UdpExtractResult::kTruncated;
-  r.skip(ihl_bytes);
+  // Use the IP total length, not the frame length (Ethernet pads short
+  // frames). Some VLP-16 firmware sends position packets whose IPv4 total
+  // length (1234) exceeds the 540 bytes actually on the wire
+  // (velodyne-pcap-small): then the UDP length must fit in what is there.
+  if (!r.seek(ip_start)) return UdpExtractResult::kTruncated;
+  std::size_t ip_bytes = total_length;
+  if (!r.can_read(total_length)) {
+    ip_bytes = r.remaining();
+    out.ip_length_exceeds_frame = true;
+  }
+  if (!r.skip(ihl_bytes)) return UdpExtractResult::kTruncated;
   if (!r.can_read(8)) return UdpExtractResult::kTruncated;
   out.src_port = r.u16();
   out.dst_port = r.u16();
   const std::uint16_t udp_length = r.u16();
   r.u16();  // checksum
-  if (udp_length < 8 || udp_length > total_length - ihl_bytes) return UdpExtractResult::kMalformed;
+  if (udp_length < 8) return UdpExtractResult::kMalformed;
+  if (udp_length > ip_bytes - ihl_bytes) {
+    return out.ip_length_exceeds_frame ? UdpExtractResult::kTruncated : UdpExtractResult::kMalformed;
+  }
   out.payload_size = static_cast<std::size_t>(udp_length) - 8u;
   return UdpExtractResult::kOk;
 }

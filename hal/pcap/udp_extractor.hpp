@@ -17,6 +17,9 @@ struct UdpDatagram {
   std::uint16_t src_port = 0;
   std::uint16_t dst_port = 0;
   std::uint16_t vlan_tags = 0;  ///< number of VLAN tags walked
+  /// IPv4 total length claimed more bytes than the frame holds, but the UDP
+  /// datagram fitted in the captured bytes (seen on VLP-16 position packets).
+  bool ip_length_exceeds_frame = false;
   const std::uint8_t* payload = nullptr;  ///< points into the frame
   std::size_t payload_size = 0;
 };
