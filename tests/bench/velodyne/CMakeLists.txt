@@ -1,0 +1,4 @@
+find_package(benchmark REQUIRED)
+add_executable(bench_velodyne bench_velodyne.cpp)
+target_link_libraries(bench_velodyne PRIVATE skyray_hal skyray_test_common benchmark::benchmark)
+skyray_target_options(bench_velodyne)
