@@ -43,8 +43,10 @@ XbusFramerCore::Verdict XbusFramerCore::examine(std::size_t& frame_bytes, std::s
 
 // Drop the rejected preamble and restart at the next 0xFA already buffered.
 void XbusFramerCore::rescan_after_reject() {
+  ByteReader r(buf_, len_, Endian::kBig);
+  r.skip(1);
   std::size_t next = 1;
-  while (next < len_ && buf_[next] != kXbusPreamble) ++next;
+  while (r.can_read(1) && r.u8() != kXbusPreamble) ++next;
   counters_.garbage_bytes += static_cast<std::uint32_t>(next);
   if (next < len_) std::memmove(buf_, buf_ + next, len_ - next);
   len_ = next < len_ ? len_ - next : 0;
@@ -59,9 +61,10 @@ std::size_t XbusFramerCore::consume(const std::uint8_t* data, std::size_t size, 
     const std::size_t rest = len_ - frame_bytes_;
     if (rest > 0) std::memmove(buf_, buf_ + frame_bytes_, rest);
     len_ = rest;
-    if (len_ > 0 && buf_[0] != kXbusPreamble) {
-      // Left-over bytes after a frame that do not start a new one.
-      buf_[0] = 0;
+    ByteReader head(buf_, len_, Endian::kBig);
+    if (len_ > 0 && head.u8() != kXbusPreamble) {
+      // Left-over bytes after a frame that do not start a new one: drop up
+      // to the next preamble (the same scan as after a rejected frame).
       rescan_after_reject();
     }
   }
