@@ -64,6 +64,17 @@ class VelodyneRevolutionAssembler {
     return completed;
   }
 
+  /// Forget every frame (e.g. at a new stream); the cut azimuth is kept.
+  void reset() {
+    buffers_[0].info = VelodyneFrameInfo{};
+    buffers_[1].info = VelodyneFrameInfo{};
+    building_ = 0;
+    ready_ = 1;
+    frames_ = 0;
+    have_last_ = false;
+    last_phased_ = 0.0f;
+  }
+
   /// Close the frame being built now (end of stream). Returns false if empty.
   bool flush() {
     if (buffers_[building_].info.num_points == 0 && buffers_[building_].info.truncated == 0) return false;

@@ -43,7 +43,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static Decoders d;
   static VelodyneDataPacket pkt;
   static VelodyneRevolutionAssembler<1000> assembler;
-  assembler = VelodyneRevolutionAssembler<1000>();
+  assembler.reset();
   VelodyneModelDetector detector;
   double t = 0.0;
   for (std::size_t pos = 0; pos < size || pos == 0; pos += kVelodyneDataPacketBytes) {

@@ -66,7 +66,7 @@ CaptureSummary summarize(const std::string& file) {
   EXPECT_EQ(decoder.init(table, hal::VelodyneDecoderConfig{}), Status::kOk);
   static hal::VelodyneDataPacket pkt;
   static hal::VelodyneRevolutionAssembler<100000> assembler;
-  assembler = hal::VelodyneRevolutionAssembler<100000>();
+  assembler.reset();
   std::vector<float> ranges;
   int previous_az = -1;
   std::size_t steps = 0;
