@@ -243,6 +243,11 @@ TEST(VelodyneAssembler, CutsAtWrapAndCountsTruncation) {
   EXPECT_NEAR(asm500.frame()[0].azimuth_rad, 0.0, 1e-6);
   EXPECT_NEAR(asm500.frame()[0].time_s, 0.0, 1e-9);
   EXPECT_FALSE(asm500.flush());
+  EXPECT_EQ(asm500.frames_completed(), 2u);
+  asm500.reset();
+  EXPECT_EQ(asm500.frames_completed(), 0u);
+  EXPECT_EQ(asm500.frame_info().num_points, 0u);
+  EXPECT_FALSE(asm500.flush());
 }
 
 TEST(VelodynePositionPacket, NmeaPpsAndTimestamp) {
