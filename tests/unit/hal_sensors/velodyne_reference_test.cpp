@@ -9,13 +9,16 @@
 // revolution from the azimuth wrap in packet 452 to the wrap in packet 602,
 // which is the frame our assembler closes at packet 602.
 //
-// Two nebula quirks we deliberately do NOT reproduce (docs/protocols.md 2.3,
-// docs/hal-sensors.md): in dual mode its "strongest" blocks 1,3,..,9 take the
-// next pair's azimuth, and block 10 gets a zero rotation rate. The reference
-// time_stamp identifies the block (nebula's single-mode timing table:
-// t = 55.296 us (2x + j/16) + 2.304 us (j%16)), so for points of those
-// blocks the test checks ring, range and intensity exactly and the azimuth
-// within one block step (0.45 deg) instead of the 1 cm position bound.
+// Nebula's dual-return azimuths differ from ours in a known way that we do
+// NOT reproduce in hal/ (docs/protocols.md 2.3, docs/hal-sensors.md). From
+// its vlp16_decoder.cpp (read, not copied) and confirmed by the data: the
+// "strongest" blocks 1,3,..,9 take the next pair's azimuth with a zero
+// rotation rate, and the last pair (blocks 10, 11) gets a zero rate too.
+// The block x and in-block offset tau of each reference point follow from its
+// time_stamp (nebula uses the single-mode table t = 55.296 us (2x + j/16) +
+// 2.304 us (j%16) even in dual mode). For those points the test moves our
+// point to nebula's azimuth rule (using the mean pair step S measured from
+// the block headers) and then applies the same 1 cm bound as for all others.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -38,25 +41,27 @@ constexpr double kRadToDeg = 57.29577951308232;
 
 unsigned nebula_block(std::uint32_t time_stamp_ns) { return static_cast<unsigned>(time_stamp_ns / 110592u); }
 bool nebula_quirk_block(unsigned block) { return block >= 10 || block % 2 == 1; }
-// Expected nebula-minus-ours azimuth for a quirk block: the strongest blocks
-// 1..9 carry the next pair's azimuth (about +0.4 deg at 10 Hz dual mode).
-double expected_quirk_shift_deg(unsigned block) { return block < 10 ? 0.4 : 0.0; }
-
-double wrap_deg(double d) {
-  while (d > 180.0) d -= 360.0;
-  while (d < -180.0) d += 360.0;
-  return d;
+// Nebula-minus-ours azimuth (deg) for a point of nebula block x fired tau us
+// into its block, with pair step S deg: our azimuth is pair azimuth + S tau / 110.592.
+double nebula_shift_deg(unsigned block, double tau_us, double step_deg) {
+  const double ours_interp = step_deg * tau_us / 110.592;
+  if (block >= 10) return -ours_interp;                    // no interpolation
+  if (block % 2 == 1) return step_deg - ours_interp;       // next pair's azimuth, no interpolation
+  return 0.0;
 }
 
+
 struct MatchReport {
-  std::size_t matched_1cm = 0;       ///< regular points within 1 cm
-  std::size_t matched_quirk = 0;     ///< quirk-block points: same ring/range/intensity, azimuth within a block step
+  std::size_t matched_regular = 0;  ///< interpolated blocks: our point as is
+  std::size_t matched_rule = 0;     ///< quirk blocks: our point moved to nebula's azimuth rule
   std::size_t unmatched = 0;
   double worst_regular_m = 0.0;
+  double worst_rule_m = 0.0;
   std::vector<bool> used;
 };
 
-MatchReport match_sets(const std::vector<test::NebulaPoint>& ref, const std::vector<hal::VelodynePoint>& ours) {
+MatchReport match_sets(const std::vector<test::NebulaPoint>& ref, const std::vector<hal::VelodynePoint>& ours,
+                       double step_deg, double tol_m) {
   std::multimap<long, std::size_t> by_ring_range;  // ring * 1e6 + range in mm
   auto key = [](unsigned ring, double range_m) { return static_cast<long>(ring) * 1000000 + std::lround(range_m * 1000.0); };
   for (std::size_t i = 0; i < ours.size(); ++i) by_ring_range.emplace(key(ours[i].ring, ours[i].range_m), i);
@@ -65,39 +70,42 @@ MatchReport match_sets(const std::vector<test::NebulaPoint>& ref, const std::vec
   for (const auto& r : ref) {
     const unsigned block = nebula_block(r.time_stamp);
     const bool quirk = nebula_quirk_block(block);
-    double best = 1e9;
+    const double tau_us = static_cast<double>(r.time_stamp) * 1e-3 - 110.592 * block;
+    const double shift_rad = nebula_shift_deg(block, tau_us, step_deg) / kRadToDeg;
+    double best = tol_m;
     std::size_t best_i = ours.size();
     auto range = by_ring_range.equal_range(key(r.channel, r.distance));
     for (auto it = range.first; it != range.second; ++it) {
       const auto& p = ours[it->second];
       if (rep.used[it->second] || p.intensity != r.intensity) continue;
-      const double shift = wrap_deg(r.azimuth * kRadToDeg - p.azimuth_rad * kRadToDeg);
-      if (std::fabs(shift) > 0.45) continue;
-      const double d = std::sqrt((p.x_m - r.x) * (p.x_m - r.x) + (p.y_m - r.y) * (p.y_m - r.y) + (p.z_m - r.z) * (p.z_m - r.z));
-      if (!quirk && d > 0.01) continue;
-      const double cost = quirk ? std::fabs(shift - expected_quirk_shift_deg(block)) : d;
-      if (cost < best) {
-        best = cost;
+      double x = p.x_m, y = p.y_m;
+      if (quirk) {
+        const double xy = std::hypot(x, y);
+        const double az = p.azimuth_rad + shift_rad;
+        x = xy * std::cos(az);
+        y = -xy * std::sin(az);
+      }
+      const double d = std::sqrt((x - r.x) * (x - r.x) + (y - r.y) * (y - r.y) + (p.z_m - r.z) * (p.z_m - r.z));
+      if (d <= best) {
+        best = d;
         best_i = it->second;
       }
     }
     if (best_i == ours.size()) {
       if (std::getenv("VDIAG")) {
-        std::printf("unmatched ref ring %u az %.3f d %.3f I %u t %u rt %u\n", r.channel, r.azimuth * kRadToDeg, r.distance, r.intensity, r.time_stamp, r.return_type);
-        for (const auto& p : ours)
-          if (p.ring == r.channel && std::fabs(wrap_deg(p.azimuth_rad * kRadToDeg - r.azimuth * kRadToDeg)) < 0.8)
-            std::printf("   ours az %.3f d %.3f I %u kind %d t %.1f\n", p.azimuth_rad * kRadToDeg, p.range_m, p.intensity, static_cast<int>(p.kind), p.time_s * 1e6);
+        std::printf("unmatched ref ring %u az %.3f d %.3f I %u t %u rt %u\n", r.channel, r.azimuth * kRadToDeg,
+                    r.distance, r.intensity, r.time_stamp, r.return_type);
       }
       ++rep.unmatched;
       continue;
     }
     rep.used[best_i] = true;
     if (quirk) {
-      ++rep.matched_quirk;
+      ++rep.matched_rule;
+      rep.worst_rule_m = std::max(rep.worst_rule_m, best);
     } else {
-      ++rep.matched_1cm;
-      const auto& p = ours[best_i];
-      rep.worst_regular_m = std::max<double>(rep.worst_regular_m, std::sqrt((p.x_m - r.x) * (p.x_m - r.x) + (p.y_m - r.y) * (p.y_m - r.y) + (p.z_m - r.z) * (p.z_m - r.z)));
+      ++rep.matched_regular;
+      rep.worst_regular_m = std::max(rep.worst_regular_m, best);
     }
   }
   return rep;
@@ -136,8 +144,16 @@ TEST(VelodyneReference, Vlp16DualReturnScanMatchesNebula) {
   static hal::VelodyneRevolutionAssembler<40000> assembler;
   std::vector<hal::VelodynePoint> frame;
   std::size_t frames = 0;
+  double step_sum_deg = 0.0;  // pair step from the block headers of the frame's packets
+  std::size_t step_count = 0;
   for (std::size_t i = 0; i < data.size(); ++i) {
     detector.feed(data[i]->payload.data(), data[i]->payload.size());
+    hal::VelodyneBlockHeaders h;
+    ASSERT_TRUE(hal::read_velodyne_block_headers(data[i]->payload.data(), data[i]->payload.size(), h));
+    if (i >= 452) {
+      step_sum_deg += ((36000 + h.azimuth_cdeg[10] - h.azimuth_cdeg[0]) % 36000) / 100.0 / 5.0;
+      ++step_count;
+    }
     ASSERT_EQ(decoder.decode(data[i]->payload.data(), data[i]->payload.size(), pkt), Status::kOk) << i;
     EXPECT_EQ(pkt.return_mode, hal::VelodyneReturnMode::kDual);
     EXPECT_EQ(pkt.product_id, hal::kVelodyneProductIdVlp16);
@@ -155,14 +171,17 @@ TEST(VelodyneReference, Vlp16DualReturnScanMatchesNebula) {
   for (const auto& p : frame)
     if (p.azimuth_rad * kRadToDeg <= 359.005) cropped.push_back(p);
 
-  const MatchReport rep = match_sets(ref, cropped);
-  std::printf("reference %zu, ours %zu: %zu within 1 cm (worst %.4f m), %zu quirk-block, %zu unmatched\n", ref.size(),
-              cropped.size(), rep.matched_1cm, rep.worst_regular_m, rep.matched_quirk, rep.unmatched);
-  EXPECT_EQ(rep.unmatched, 0u);
+  const double step_deg = step_sum_deg / static_cast<double>(step_count);
+  EXPECT_NEAR(step_deg, 0.4, 0.01);  // 10 Hz: 360 deg x 110.592 us x 10 = 0.398 deg per firing pair
+  const MatchReport rep = match_sets(ref, cropped, step_deg, 0.01);
+  std::printf("reference %zu, ours %zu: %zu interpolated points within 1 cm (worst %.4f m), %zu quirk-block points "
+              "within 1 cm under nebula's azimuth rule (worst %.4f m), %zu unmatched\n",
+              ref.size(), cropped.size(), rep.matched_regular, rep.worst_regular_m, rep.matched_rule, rep.worst_rule_m,
+              rep.unmatched);
+  EXPECT_EQ(rep.unmatched, 0u);  // every reference point has its own partner within 1 cm
   EXPECT_LE(rep.worst_regular_m, 0.01);
-  // Most points are regular; the quirk blocks hold only the block-10 returns
-  // and the strongest returns that differ from the last ones.
-  EXPECT_GT(rep.matched_1cm, 12000u);
+  EXPECT_LE(rep.worst_rule_m, 0.01);
+  EXPECT_GT(rep.matched_regular, 12000u);  // the quirk blocks are the minority (~18 %)
   // Our extra points may only sit at the crop/cut edges, where nebula's own
   // shifted azimuths decided differently.
   std::size_t extra = 0;
