@@ -62,8 +62,11 @@ struct MtData2 {
 /// before the error stay set (their bits in `present`).
 Status decode_mtdata2(const std::uint8_t* payload, std::size_t size, MtData2& out);
 
-/// 64-bit sample time in 100 us ticks from coarse + fine (coarseFactor 10000).
+/// 64-bit sample time in 100 us ticks, combined as xsens-official
+/// XsDataPacket_sampleTime64 does: coarse x 10000 + fine mod 10000 when both
+/// are present, the fine counter alone otherwise.
 constexpr std::uint64_t xsens_sample_time_ticks(const MtData2& m) {
+  if ((m.present & kXsSampleTimeCoarse) == 0) return m.sample_time_fine;
   return static_cast<std::uint64_t>(m.sample_time_coarse_s) * 10000u + (m.sample_time_fine % 10000u);
 }
 

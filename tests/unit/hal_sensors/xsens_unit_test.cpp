@@ -100,6 +100,9 @@ TEST(XsensMtData2, PrecisionsAndUnits) {
   EXPECT_EQ(m.sample_time_coarse_s, 1234u);
   EXPECT_EQ(m.sample_time_fine, 56789u);
   EXPECT_EQ(hal::xsens_sample_time_ticks(m), 1234u * 10000u + 6789u);
+  hal::MtData2 fine_only = m;
+  fine_only.present &= ~static_cast<std::uint32_t>(hal::kXsSampleTimeCoarse);
+  EXPECT_EQ(hal::xsens_sample_time_ticks(fine_only), 56789u);
   EXPECT_EQ(m.status_byte, 7);
   EXPECT_EQ(m.packet_counter, 65534);
   EXPECT_EQ(m.unknown_items, 1);
