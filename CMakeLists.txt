@@ -52,3 +52,25 @@ if(SKYRAY_HOST)
     add_subdirectory(tests)
   endif()
 endif()
+
+# Fixed-memory rules, checked on every build of every target (host and cross).
+set(_skyray_checked_libs $<TARGET_FILE:skyray_core>)
+if(TARGET skyray_map)
+  list(APPEND _skyray_checked_libs $<TARGET_FILE:skyray_map>)
+endif()
+get_target_property(_hal_kind skyray_hal TYPE)
+if(NOT _hal_kind STREQUAL "INTERFACE_LIBRARY")
+  list(APPEND _skyray_checked_libs $<TARGET_FILE:skyray_hal>)
+endif()
+add_custom_target(check_embedded_rules ALL
+  COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} "-DLIBS=${_skyray_checked_libs}" -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -P ${PROJECT_SOURCE_DIR}/toolchains/check_embedded_rules.cmake
+  COMMENT "Checking fixed-memory rules (nm: no malloc/new/throw in core and hal)"
+  VERBATIM)
+add_dependencies(check_embedded_rules skyray_core)
+if(NOT _hal_kind STREQUAL "INTERFACE_LIBRARY")
+  add_dependencies(check_embedded_rules skyray_hal)
+endif()
+if(TARGET skyray_map)
+  add_dependencies(check_embedded_rules skyray_map)
+endif()

@@ -1,6 +1,6 @@
 #include "core/solver/dop.hpp"
 
-#include <Eigen/LU>
+#include "core/solver/small_cholesky.hpp"
 #include <cmath>
 
 namespace skyray {
@@ -18,9 +18,9 @@ Dops compute_dops(const AzEl* azel, int n, double elmin_rad) {
     ++used;
   }
   if (used < 4) return d;
-  Eigen::FullPivLU<Eigen::Matrix4d> lu(nmat);
-  if (!lu.isInvertible()) return d;
-  const Eigen::Matrix4d q = lu.inverse();
+  SmallCholesky<4> chol;
+  if (!chol.compute(nmat)) return d;
+  const Eigen::Matrix4d q = chol.inverse();
   d.gdop = std::sqrt(q(0, 0) + q(1, 1) + q(2, 2) + q(3, 3));
   d.pdop = std::sqrt(q(0, 0) + q(1, 1) + q(2, 2));
   d.hdop = std::sqrt(q(0, 0) + q(1, 1));

@@ -1,7 +1,5 @@
 #include "core/solver/spp_solver.hpp"
 
-#include <Eigen/Cholesky>
-#include <Eigen/LU>
 #include <cmath>
 
 #include "core/geo/wgs84.hpp"
@@ -10,6 +8,7 @@
 #include "core/gnss/satellite_state.hpp"
 #include "core/gnss/signals.hpp"
 #include "core/gnss/troposphere.hpp"
+#include "core/solver/small_cholesky.hpp"
 
 namespace skyray {
 namespace {
@@ -302,9 +301,9 @@ Status SppSolver::estimate(const ObsEpoch& epoch, const NavView& nav, Span<const
     out->iterations = iter + 1;
     out->n_used = ns;
     if (nv < kNumStates) return Status::kTooFewSatellites;
-    Eigen::LDLT<StateMat> ldlt(nmat);
-    if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-14)) return Status::kSingular;
-    const StateVec dx = ldlt.solve(bvec);
+    SmallCholesky<kNumStates> chol;
+    if (!chol.compute(nmat)) return Status::kSingular;
+    const StateVec dx = chol.solve(bvec);
     if (!dx.allFinite()) return Status::kSingular;
     x += dx;
     if (dx.norm() < opt_.convergence_m) {
@@ -313,7 +312,7 @@ Status SppSolver::estimate(const ObsEpoch& epoch, const NavView& nav, Span<const
       out->pos_ecef_m = x.head<3>();
       for (int k = 0; k < kNumClockStates; ++k) out->clock_m[k] = x(3 + k);
       out->time = add_s(epoch.time, -x(3) / kSpeedOfLight_mps);
-      const StateMat q = ldlt.solve(StateMat::Identity());
+      const StateMat q = chol.inverse();
       out->pos_cov_m2 = q.topLeftCorner<3, 3>();
       out->chi_square = vv;
       out->dof = nv - kNumStates;
@@ -361,9 +360,9 @@ void SppSolver::estimate_velocity(const ObsEpoch& epoch, const NavView& nav, Spp
       ++nv;
     }
     if (nv < 4) return;
-    Eigen::LDLT<Eigen::Matrix4d> ldlt(nmat);
-    if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-14)) return;
-    const Eigen::Vector4d dx = ldlt.solve(bvec);
+    SmallCholesky<4> chol;
+    if (!chol.compute(nmat)) return;
+    const Eigen::Vector4d dx = chol.solve(bvec);
     if (!dx.allFinite()) return;
     x += dx;
     if (dx.norm() < 1e-6) {
