@@ -14,7 +14,9 @@ export SKYRAY_SHARED_DATA=${SKYRAY_SHARED_DATA:-$ROOT/../shared/data}
 
 # Debian packages the project needs (build, tests, reference tools, cross targets).
 PACKAGES=(cmake ninja-build g++ pkg-config libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
-          libccd-dev libyaml-cpp-dev libnanoflann-dev clang libclang-rt-14-dev rtklib librtklib-dev python3)
+          libccd-dev libyaml-cpp-dev libnanoflann-dev clang libclang-rt-14-dev rtklib librtklib-dev python3
+          g++-aarch64-linux-gnu qemu-user gcc-arm-none-eabi libstdc++-arm-none-eabi-newlib libnewlib-arm-none-eabi
+          qemu-system-arm)
 
 log() { printf '\033[1m[skyray]\033[0m %s\n' "$*" >&2; }
 
@@ -69,6 +71,17 @@ run_tests() {
     ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build/_asan --output-on-failure -j "$JOBS" -LE slow
   else
     ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build/_asan --output-on-failure -j "$JOBS" -LE 'slow|realdata'
+  fi
+  log "ECU targets: Cortex-M7 bare metal (build/_m7) and aarch64 Linux (build/_a64, tests under qemu-aarch64)"
+  configure_build build/_m7 -DCMAKE_TOOLCHAIN_FILE="$ROOT/toolchains/arm-none-eabi-cortex-m7.cmake" \
+    -DCMAKE_BUILD_TYPE=MinSizeRel -DSKYRAY_HOST=OFF
+  configure_build build/_a64 -DCMAKE_TOOLCHAIN_FILE="$ROOT/toolchains/aarch64-linux-gnu.cmake" \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSKYRAY_BENCH=OFF
+  if ((have_data)); then
+    ctest --test-dir build/_a64 --output-on-failure -j "$JOBS"
+    tests/tools/cross_compare.sh build build/_a64
+  else
+    ctest --test-dir build/_a64 --output-on-failure -j "$JOBS" -LE realdata
   fi
   log "fuzz targets (clang libFuzzer, ${FUZZ_SECONDS}s each) (build/_fuzz)"
   configure_build build/_fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \

@@ -7,9 +7,18 @@ add_library(skyray_ports STATIC
 )
 target_link_libraries(skyray_ports PUBLIC skyray_core)
 skyray_target_options(skyray_ports)
-find_package(yaml-cpp REQUIRED)
-target_sources(skyray_ports PRIVATE io/solution_writer.cpp io/track_readers.cpp io/error_stats.cpp io/kml_writer.cpp dataset/dataset_config.cpp)
-target_link_libraries(skyray_ports PUBLIC yaml-cpp)
+target_sources(skyray_ports PRIVATE io/solution_writer.cpp io/track_readers.cpp io/error_stats.cpp io/kml_writer.cpp)
+
+# dataset.yaml loader: yaml-cpp on the host (a well-kept parser beats a hand-written one);
+# cross builds for the ECU test targets have no yaml-cpp and leave it out.
+find_package(yaml-cpp QUIET)
+if(yaml-cpp_FOUND)
+  add_library(skyray_dataset STATIC dataset/dataset_config.cpp)
+  target_link_libraries(skyray_dataset PUBLIC skyray_ports yaml-cpp)
+  skyray_target_options(skyray_dataset)
+elseif(NOT CMAKE_CROSSCOMPILING)
+  message(FATAL_ERROR "yaml-cpp not found: ./skyray.sh installs libyaml-cpp-dev")
+endif()
 target_include_directories(skyray_ports PUBLIC ${PROJECT_SOURCE_DIR})
 
 add_executable(skyray cli/main.cpp cli/spp_command.cpp)

@@ -27,7 +27,7 @@ int usage(const char* msg) {
   std::fprintf(stderr,
                "usage: skyray spp <obs.rnx> <nav>... [--systems G,C,E,R,J] [--mask-deg 15]\n"
                "                  [--weighting rtklib|gogps] [--gate rtklib|none] [--fde N]\n"
-               "                  [--bds-klobuchar] [--pos out.pos] [--kml out.kml] [--nmea out.nmea]\n"
+               "                  [--bds-klobuchar] [--pos out.pos] [--kml out.kml] [--nmea out.nmea] [--ecef out.csv]\n"
                "                  [--truth truth.csv | --truth-ecef x,y,z]\n"
                "                  [--reference-pos rtklib.pos] --out solution.csv\n");
   return 2;
@@ -58,7 +58,7 @@ void print_stats_row(const char* name, const ports::ErrorStats& s, int solved, i
 
 int run_spp(int argc, char** argv) {
   std::vector<std::string> positional;
-  std::string out_path, pos_path, kml_path, truth_path, ref_pos_path, truth_ecef;
+  std::string out_path, pos_path, kml_path, ecef_path, truth_path, ref_pos_path, truth_ecef;
   SppOptions opt;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -77,6 +77,10 @@ int run_spp(int argc, char** argv) {
       const char* v = value("--pos");
       if (!v) return usage(nullptr);
       pos_path = v;
+    } else if (a == "--ecef") {
+      const char* v = value("--ecef");
+      if (!v) return usage(nullptr);
+      ecef_path = v;
     } else if (a == "--kml") {
       const char* v = value("--kml");
       if (!v) return usage(nullptr);
@@ -163,6 +167,16 @@ int run_spp(int argc, char** argv) {
     std::fprintf(stderr, "skyray spp: %s: cannot write\n", kml_path.c_str());
     return 2;
   }
+  // Full-precision ECEF (%.17g round-trips a double): cross-target bit-identity checks.
+  std::FILE* ecef = nullptr;
+  if (!ecef_path.empty()) {
+    ecef = std::fopen(ecef_path.c_str(), "w");
+    if (ecef == nullptr) {
+      std::fprintf(stderr, "skyray spp: %s: cannot write\n", ecef_path.c_str());
+      return 2;
+    }
+    std::fprintf(ecef, "t,x_m,y_m,z_m,status\n");
+  }
   const NavView view = nav.view();
   SppSolver solver(opt);
   auto epoch = std::make_unique<ObsEpoch>();
@@ -188,6 +202,9 @@ int run_spp(int argc, char** argv) {
     epoch->n = m;
     solver.solve(*epoch, view, Span<const MeasurementAdjust>(), sol.get());
     csv.write(epoch->time, *sol);
+    if (ecef != nullptr && sol->converged)
+      std::fprintf(ecef, "%.17g,%.17g,%.17g,%.17g,%s\n", sol->time.to_seconds(), sol->pos_ecef_m.x(), sol->pos_ecef_m.y(),
+                   sol->pos_ecef_m.z(), ports::solution_status_name(sol->status));
     pos.write(*sol);
     if (sol->status == Status::kOk) {
       ++solved;
@@ -202,6 +219,7 @@ int run_spp(int argc, char** argv) {
   csv.close();
   pos.close();
   kml.close();
+  if (ecef != nullptr) std::fclose(ecef);
   std::fprintf(stderr, "skyray spp: %d epochs, %d solved -> %s\n", epochs, solved, out_path.c_str());
   if (epochs == 0) {
     std::fprintf(stderr, "skyray spp: %s: no observation epochs\n", positional[0].c_str());
