@@ -45,8 +45,9 @@ build() { configure_build build -DCMAKE_BUILD_TYPE=RelWithDebInfo; }
 shared_data_check() {
   if [ ! -d "$SKYRAY_SHARED_DATA" ]; then
     log "!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!"
-    log "!! shared data folder $SKYRAY_SHARED_DATA is absent: the REAL-DATA tests"
-    log "!! (label 'realdata': RTKLIB comparisons, decoder references) DID NOT RUN."
+    log "!! shared data folder $SKYRAY_SHARED_DATA is absent: these REAL-DATA tests"
+    log "!! (label 'realdata') DID NOT RUN, nor the aarch64/x86-64 position comparison:"
+    ctest --test-dir build -N -L realdata 2>/dev/null | grep -E '^ *Test +#' | sed 's/^ */[skyray] !!   /' >&2 || true
     log "!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!"
     if [ "${CI:-}" = "true" ]; then log "CI=true and no shared data: failing"; exit 1; fi
     return 1
