@@ -13,6 +13,4 @@ if(NOT CMAKE_CROSSCOMPILING)
   endif()
 endif()
 
-if(NOT SKYRAY_SANITIZE)
-  skyray_add_gtest(test_core_nomalloc SOURCES spp_nomalloc_test.cpp LIBS skyray_core skyray_ports)
-endif()
+skyray_add_gtest(test_core_nomalloc SOURCES spp_nomalloc_test.cpp LIBS skyray_core skyray_ports)

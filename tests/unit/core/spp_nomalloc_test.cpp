@@ -1,56 +1,15 @@
-// Proves that the solve loop performs no heap allocation after initialisation:
-// this binary replaces malloc/calloc/realloc/free and operator new/delete with
-// counting versions that forward to glibc (not built under ASan, whose runtime
-// owns those symbols; the ASan build runs every other test).
+// Proves that the solve loop performs no heap allocation after initialisation
+// (tests/common/alloc_counter.hpp replaces the allocators in this binary).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <memory>
 #include <vector>
 
 #include "core/solver/spp_solver.hpp"
 #include "ports/rinex/rinex_nav_reader.hpp"
 #include "ports/rinex/rinex_obs_reader.hpp"
+#include "tests/common/alloc_counter.hpp"
 #include "tests/common/test_data.hpp"
-
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-extern "C" void __libc_free(void*);
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-void note() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-extern "C" void* malloc(std::size_t n) {
-  note();
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(std::size_t a, std::size_t b) {
-  note();
-  return __libc_calloc(a, b);
-}
-extern "C" void* realloc(void* p, std::size_t n) {
-  note();
-  return __libc_realloc(p, n);
-}
-extern "C" void free(void* p) { __libc_free(p); }
-void* operator new(std::size_t n) {
-  note();
-  void* p = __libc_malloc(n ? n : 1);
-  if (p == nullptr) std::abort();
-  return p;
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
 
 namespace skyray {
 namespace {
@@ -74,20 +33,24 @@ TEST(SppNoMalloc, SolveLoopAllocatesNothing) {
     o.fde_max_exclusions = 3;
     SppSolver solver(o);
     int ok = 0;
-    g_allocations = 0;
-    g_counting = true;
-    for (const ObsEpoch& e : epochs) ok += solver.solve(e, view, {}, sol.get()) == Status::kOk ? 1 : 0;
-    g_counting = false;
-    EXPECT_EQ(g_allocations.load(), 0) << "heap allocations inside SppSolver::solve";
+    long allocations = 0;
+    {
+      test::AllocationScope scope;
+      for (const ObsEpoch& e : epochs) ok += solver.solve(e, view, {}, sol.get()) == Status::kOk ? 1 : 0;
+      allocations = scope.count();
+    }
+    EXPECT_EQ(allocations, 0) << "heap allocations inside SppSolver::solve";
     EXPECT_GT(ok, 100);
   }
   // The counter itself works (guards against a hook that never fires).
-  g_allocations = 0;
-  g_counting = true;
-  auto* probe = new std::vector<int>(100);
-  g_counting = false;
-  delete probe;
-  EXPECT_GT(g_allocations.load(), 0);
+  long probe_count = 0;
+  {
+    test::AllocationScope scope;
+    auto* probe = new std::vector<int>(100);
+    probe_count = scope.count();
+    delete probe;
+  }
+  EXPECT_GT(probe_count, 0);
 }
 
 }  // namespace

@@ -4,16 +4,6 @@
 // this task must not allocate once.
 #include <gtest/gtest.h>
 
-// Replacing operator new/delete with malloc/free is the point of this file;
-// GCC's heuristic flags the replaced pair as "mismatched" once inlined.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "hal/pcap/capture_reader.hpp"
 #include "hal/pcap/udp_extractor.hpp"
 #include "hal/velodyne/data_packet_decoder.hpp"
@@ -25,50 +15,10 @@
 #include "tests/common/test_data.hpp"
 #include "tests/unit/hal_sensors/sensor_test_io.hpp"
 
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-void note() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
+#include "tests/common/alloc_counter.hpp"
 
-void* operator new(std::size_t n) {
-  note();
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  note();
-  return std::malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return operator new(n, t); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
-#if !defined(__SANITIZE_ADDRESS__) && defined(__GLIBC__)
-// glibc exports its allocator under __libc_* names; ASan builds keep their
-// own malloc (operator new is still counted there).
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-extern "C" void* malloc(std::size_t n) {
-  note();
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(std::size_t a, std::size_t b) {
-  note();
-  return __libc_calloc(a, b);
-}
-extern "C" void* realloc(void* p, std::size_t n) {
-  note();
-  return __libc_realloc(p, n);
-}
-#define SKYRAY_COUNTS_MALLOC 1
-#endif
+using skyray::test::g_alloc_counting;
+using skyray::test::g_allocations;
 
 namespace {
 
@@ -76,10 +26,10 @@ using namespace skyray;
 
 TEST(ZeroAllocation, CountingHookWorks) {
   g_allocations = 0;
-  g_counting = true;
+  g_alloc_counting = true;
   void* volatile p = std::malloc(16);
   int* volatile q = new int(3);
-  g_counting = false;
+  g_alloc_counting = false;
   std::free(p);
   delete q;
 #ifdef SKYRAY_COUNTS_MALLOC
@@ -110,7 +60,7 @@ TEST(ZeroAllocation, DecodingAfterInitDoesNotAllocate) {
 
   long points = 0, frames = 0, positions = 0, xframes = 0, errors = 0;
   g_allocations = 0;
-  g_counting = true;
+  g_alloc_counting = true;
   for (const auto* file : {&pcap, &small}) {
     reader.reset();
     hal::VelodyneModelDetector detector;
@@ -146,7 +96,7 @@ TEST(ZeroAllocation, DecodingAfterInitDoesNotAllocate) {
     hal::MtData2 m;
     if (hal::decode_mtdata2(f.data, f.size, m) == Status::kOk) ++xframes;
   }
-  g_counting = false;
+  g_alloc_counting = false;
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_EQ(errors, 0);
   EXPECT_GT(points, 603 * 80);  // ~14.8k points per 151-packet VLP-16 scan, plus the HDL-32E capture
