@@ -36,7 +36,7 @@ struct UbxDecoderStats {
   Status last_error = Status::kOk;
 };
 
-class UbxDecoder : private UbxFrameHandler {
+class UbxDecoder final : private UbxFrameHandler {
  public:
   explicit UbxDecoder(UbxMessageSink* sink = nullptr) : framer_(this), sink_(sink) {}
   UbxDecoder(const UbxDecoder&) = delete;
