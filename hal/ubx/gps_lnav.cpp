@@ -93,12 +93,9 @@ std::uint32_t lnav_parity(std::uint32_t d, std::uint32_t p29, std::uint32_t p30)
 }
 
 bool lnav_check_parity(const std::uint32_t* words) {
-  std::uint32_t p29 = 0, p30 = 0;
   for (std::size_t i = 0; i < kLnavWords; ++i) {
-    const std::uint32_t w = words[i] & 0x3FFFFFFFu;
-    if (lnav_parity(w >> 6, p29, p30) != (w & 0x3Fu)) return false;
-    p29 = (w >> 1) & 1u;
-    p30 = w & 1u;
+    const std::uint32_t w = words[i];
+    if (lnav_parity((w >> 6) & 0xFFFFFFu, (w >> 31) & 1u, (w >> 30) & 1u) != (w & 0x3Fu)) return false;
   }
   return true;
 }
@@ -127,7 +124,7 @@ void lnav_unpack_words(const LnavSubframe& sf, std::uint32_t* words) {
       }
     }
     const std::uint32_t par = lnav_parity(d, p29, p30);
-    words[i] = (d << 6) | par;
+    words[i] = (p29 << 31) | (p30 << 30) | (d << 6) | par;
     p29 = (par >> 1) & 1u;
     p30 = par & 1u;
   }

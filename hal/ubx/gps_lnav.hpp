@@ -25,8 +25,8 @@ struct LnavSubframe {
 /// Pack ten SFRBX dwrds (30 LSBs each; bits 31..30 are padding and ignored).
 LnavSubframe lnav_pack_words(const std::uint32_t* words);
 /// Inverse, with the six parity bits of each word set per IS-GPS-200 Table 20-XIV
-/// (D29*/D30* of the previous word taken as 0 for word 1, and the D30*
-/// complementing left undone, which is how u-blox delivers the words).
+/// and D29*/D30* of the previous word in bits 31..30, as u-blox delivers them
+/// (word 1 follows a word 10, whose D29/D30 are 0 by the ICD's t bits).
 void lnav_unpack_words(const LnavSubframe& sf, std::uint32_t* words);
 
 bool lnav_has_preamble(const LnavSubframe& sf);
@@ -57,7 +57,6 @@ namespace skyray::hal {
 /// Six parity bits D25..D30 of a word from its 24 data bits and D29*/D30* of the
 /// previous word (IS-GPS-200 Table 20-XIV), source data (no D30* complement).
 std::uint32_t lnav_parity(std::uint32_t data24, std::uint32_t prev_d29, std::uint32_t prev_d30);
-/// True if all ten dwrds of a subframe pass the parity check (word 1 uses D29* = D30* = 0,
-/// which IS-GPS-200 guarantees for word 10 of every subframe).
+/// True if all ten dwrds pass the parity check, taking D29*/D30* from bits 31..30.
 bool lnav_check_parity(const std::uint32_t* words);
 }  // namespace skyray::hal

@@ -6,7 +6,7 @@ namespace skyray::hal {
 
 int BitField::width() const {
   int w = 0;
-  for (int i = 0; i < pieces && i < 3; ++i) w += piece[i].len;
+  for (int i = 0; i < pieces && i < 4; ++i) w += piece[i].len;
   return w;
 }
 

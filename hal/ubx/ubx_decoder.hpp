@@ -43,6 +43,8 @@ class UbxDecoder final : private UbxFrameHandler {
   UbxDecoder& operator=(const UbxDecoder&) = delete;
 
   void feed(const std::uint8_t* data, std::size_t n) { framer_.feed(data, n); }
+  /// End of a replayed file: see UbxFramerBase::flush().
+  void flush() { framer_.flush(); }
   void set_sink(UbxMessageSink* sink) { sink_ = sink; }
   const UbxFramerStats& framer_stats() const { return framer_.stats(); }
   const UbxDecoderStats& stats() const { return stats_; }

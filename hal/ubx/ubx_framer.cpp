@@ -11,6 +11,14 @@ void UbxFramerBase::reset() {
   head_ = end_ = 0;
 }
 
+void UbxFramerBase::flush() {
+  while (head_ != end_) {
+    ++stats_.bytes_skipped;
+    drop(1);
+    parse_buffer();
+  }
+}
+
 std::size_t UbxFramerBase::bytes_wanted() const {
   const std::size_t have = end_ - head_;
   if (have < 6) return 6 - have;

@@ -40,6 +40,9 @@ class UbxFramerBase {
   UbxFramerBase& operator=(const UbxFramerBase&) = delete;
 
   void feed(const std::uint8_t* data, std::size_t n);
+  /// End of input (file replay): a pending candidate can never complete, so
+  /// reject it and rescan what it had swallowed; frames found there are emitted.
+  void flush();
   /// Drop any partial frame (e.g. after a port reopen); counters are kept.
   void reset();
 

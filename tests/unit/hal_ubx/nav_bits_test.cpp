@@ -20,7 +20,7 @@ TEST(NavBits, ReadsMsbFirst) {
 
 TEST(NavBits, SignOfASplitFieldComesFromTheJoinedValue) {
   // Field of 4 + 8 bits: pieces 0b1111 and 0b00000001 -> 0xF01 as 12-bit two's complement = -255.
-  std::uint8_t b[4] = {0xF0, 0x00, 0x10, 0x00};
+  std::uint8_t b[4] = {0xF0, 0x00, 0x01, 0x00};
   const BitField f = bits2(true, 0, 4, 16, 8);
   EXPECT_EQ(get_field(b, 32, f), -255);
   // The low piece alone read as signed would be +1: the high piece decides.

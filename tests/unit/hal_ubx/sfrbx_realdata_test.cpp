@@ -1,8 +1,9 @@
 // The one RXM-SFRBX frame in pygpsdata-RXM.ubx (pyubx2, BSD-3): GPS SV 5,
 // L1 C/A, 10 words, version 2. It is subframe 4 with data ID 1 and page SV ID
 // 30 (an almanac page), sent at HOW TOW 231 234 s, which is the gpsTOW of the
-// RXM-MEASX frame at the start of the same file. Several words have the
-// padding bits 31..30 set, which the decoder must ignore.
+// RXM-MEASX frame at the start of the same file. Several words have bits
+// 31..30 set: they carry D29*/D30* of the previous word (with them all ten
+// words pass the IS-GPS-200 parity check), and the data decode ignores them.
 #include <gtest/gtest.h>
 
 #include <vector>
@@ -54,7 +55,7 @@ TEST(SfrbxRealData, FramesAndGpsSubframe4Page) {
   EXPECT_TRUE(lnav_has_preamble(sf));
   EXPECT_EQ(lnav_subframe_id(sf), 4);
   EXPECT_EQ(lnav_how_tow_s(sf), 231234.0);
-  // The parity bits are delivered as broadcast: all ten words pass IS-GPS-200 Table 20-XIV.
+  // All ten words pass IS-GPS-200 Table 20-XIV with D29*/D30* from bits 31..30.
   EXPECT_TRUE(lnav_check_parity(m.words));
   // Not page 18, so no Klobuchar; the assembler takes it as a valid subframe.
   KlobucharParams ion;

@@ -69,6 +69,9 @@ StreamResult run(const std::vector<std::uint8_t>& bytes, Chunker chunk) {
     dec->feed(bytes.data() + pos, n);
     pos += n;
   }
+  // A false sync in garbage near the end can wait for more bytes than the file
+  // has left; flush() settles it (and is a no-op on a clean stream).
+  dec->flush();
   StreamResult r{sink.h, sink.frames, dec->framer_stats()};
   delete dec;
   return r;
