@@ -155,6 +155,15 @@ TEST(NoAlloc, DecodingRealAndEncodedStreamsDoesNotAllocate) {
   g_counting = false;
   EXPECT_GE(g_allocs.load(), 1);
   delete v;
+#if defined(SKYRAY_HOOK_MALLOC) && defined(__GLIBC__)
+  // And so is a plain malloc (this build hooks the C allocator too).
+  const long before = g_allocs.load();
+  g_counting = true;
+  void* raw = std::malloc(16);
+  g_counting = false;
+  EXPECT_EQ(g_allocs.load(), before + 1);
+  std::free(raw);
+#endif
   delete dec;
 }
 
