@@ -1,6 +1,7 @@
 #include "hal/nmea/nmea_writer.hpp"
 
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 
 namespace skyray::hal {
@@ -14,17 +15,21 @@ struct Appender {
   std::size_t cap;
   std::size_t len = 0;
   bool ok = true;
-  template <typename... Args>
-  void add(const char* fmt, Args... args) {
-    if (!ok) return;
-    const int n = std::snprintf(out + len, cap - len, fmt, args...);
-    if (n < 0 || static_cast<std::size_t>(n) >= cap - len) {
-      ok = false;
-      return;
-    }
-    len += static_cast<std::size_t>(n);
-  }
+  void add(const char* fmt, ...) __attribute__((format(printf, 2, 3)));
 };
+
+void Appender::add(const char* fmt, ...) {
+  if (!ok) return;
+  std::va_list ap;
+  va_start(ap, fmt);
+  const int n = std::vsnprintf(out + len, cap - len, fmt, ap);
+  va_end(ap);
+  if (n < 0 || static_cast<std::size_t>(n) >= cap - len) {
+    ok = false;
+    return;
+  }
+  len += static_cast<std::size_t>(n);
+}
 
 int clamp_int(int v, int lo, int hi) { return v < lo ? lo : (v > hi ? hi : v); }
 

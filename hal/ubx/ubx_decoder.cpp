@@ -2,7 +2,13 @@
 
 namespace skyray::hal {
 
-void UbxDecoder::on_ubx_frame(const UbxFrame& f) {
+UbxDecoder::FrameAdapter::FrameAdapter(UbxDecoder* d) : self(d) {}
+
+UbxDecoder::UbxDecoder(UbxMessageSink* sink) : adapter_(this), framer_(&adapter_), sink_(sink) {}
+
+void UbxDecoder::FrameAdapter::on_ubx_frame(const UbxFrame& f) { self->on_frame(f); }
+
+void UbxDecoder::on_frame(const UbxFrame& f) {
   if (sink_ != nullptr) sink_->on_frame(f);
   if (f.msg_class == ubx_msg::kClassRxm && f.msg_id == ubx_msg::kIdRxmRawx) {
     ++stats_.rawx;

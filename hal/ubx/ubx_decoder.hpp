@@ -36,9 +36,11 @@ struct UbxDecoderStats {
   Status last_error = Status::kOk;
 };
 
-class UbxDecoder final : private UbxFrameHandler {
+// Not polymorphic itself (the frame callback goes through a member adapter), so
+// code built with RTTI and UBSan's vptr check can use it although hal/ has no RTTI.
+class UbxDecoder {
  public:
-  explicit UbxDecoder(UbxMessageSink* sink = nullptr) : framer_(this), sink_(sink) {}
+  explicit UbxDecoder(UbxMessageSink* sink = nullptr);  // out of line: see the class comment
   UbxDecoder(const UbxDecoder&) = delete;
   UbxDecoder& operator=(const UbxDecoder&) = delete;
 
@@ -53,12 +55,18 @@ class UbxDecoder final : private UbxFrameHandler {
   EphemerisAssembler& assembler() { return assembler_; }
 
  private:
-  void on_ubx_frame(const UbxFrame& frame) override;
+  struct FrameAdapter final : UbxFrameHandler {
+    explicit FrameAdapter(UbxDecoder* d);
+    void on_ubx_frame(const UbxFrame& frame) override;
+    UbxDecoder* self;
+  };
+  void on_frame(const UbxFrame& frame);
   void error(Status s) {
     ++stats_.decode_errors;
     stats_.last_error = s;
   }
 
+  FrameAdapter adapter_;
   UbxFramer<> framer_;
   UbxMessageSink* sink_;
   RawxMessage rawx_;
