@@ -16,7 +16,13 @@ bool is_beidou_geo(const SatId& s) { return s.sys == GnssSystem::kBeidou && (s.p
 void RawxObsConverter::reset() {
   for (auto& sat : lock_)
     for (auto& slot : sat) slot = LockState{};
+  for (auto& k : glo_fcn_) k = static_cast<std::int8_t>(kUnknownGlonassFcn);
   stats_ = RawxConvertStats{};
+}
+
+int RawxObsConverter::glonass_fcn(int slot) const {
+  if (slot < 1 || slot > kMaxSatGlo) return kUnknownGlonassFcn;
+  return glo_fcn_[slot - 1];
 }
 
 Status RawxObsConverter::convert(const RawxMessage& msg, ObsEpoch* out) {
@@ -34,6 +40,10 @@ Status RawxObsConverter::convert(const RawxMessage& msg, ObsEpoch* out) {
     if (!sat.valid()) {
       ++stats_.unknown_satellite;
       continue;
+    }
+    // freqId is the GLONASS channel + 7 (0..13); other values are not a channel.
+    if (sat.sys == GnssSystem::kGlonass && m.freq_id <= 13) {
+      glo_fcn_[sat.prn - 1] = static_cast<std::int8_t>(m.freq_id - 7);
     }
     const SignalCode code = ubx_signal_code(m.gnss_id, m.sig_id, msg.version);
     const int slot = code.empty() ? -1 : frequency_slot(sat.sys, code.band);

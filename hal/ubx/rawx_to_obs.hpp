@@ -29,12 +29,18 @@ struct RawxConvertStats {
 
 class RawxObsConverter {
  public:
+  RawxObsConverter() { reset(); }
   /// Fill `out` from `msg`. kInvalidArgument if week == 0 (receiver has no
   /// time yet; RTKLIB drops such epochs too), kCapacityExceeded if satellites
   /// were dropped (the rest is still filled).
   Status convert(const RawxMessage& msg, ObsEpoch* out);
   void reset();
   const RawxConvertStats& stats() const { return stats_; }
+  /// GLONASS frequency channel k (-7..6) of a slot (1..27) as last seen in
+  /// RAWX freqId (freqId - 7), or kUnknownGlonassFcn. core signal_frequency_hz()
+  /// needs it when no GLONASS ephemeris is there (RTKLIB keeps nav.glo_fcn the same way).
+  int glonass_fcn(int slot) const;
+  static constexpr int kUnknownGlonassFcn = -128;
 
  private:
   struct LockState {
@@ -42,6 +48,7 @@ class RawxObsConverter {
     std::uint8_t sub_half_cyc = 0;
   };
   LockState lock_[kMaxSatellites][kNumFreqSlots];
+  std::int8_t glo_fcn_[kMaxSatGlo];
   RawxConvertStats stats_;
 };
 

@@ -52,6 +52,7 @@ class UbxDecoder {
   const UbxDecoderStats& stats() const { return stats_; }
   const AssemblerStats& assembler_stats() const { return assembler_.stats(); }
   const RawxConvertStats& convert_stats() const { return converter_.stats(); }
+  const RawxObsConverter& converter() const { return converter_; }
   EphemerisAssembler& assembler() { return assembler_; }
 
  private:

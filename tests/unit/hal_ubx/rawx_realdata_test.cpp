@@ -140,6 +140,22 @@ TEST(RawxRealData, MatchesRtklibConvbinRinexSignalBySignal) {
     }
   }
   EXPECT_GT(signals, 14 * 20 - 1);
+
+  // GLONASS channels learnt from freqId equal the header's "GLONASS SLOT / FRQ #" line.
+  int glo = 0;
+  for (const auto& l : test::read_lines(test::rawx_fixture("pygpsdata-RXMRAWX.obs"))) {
+    if (l.find("GLONASS SLOT / FRQ #") == std::string::npos) continue;
+    const int n = std::stoi(l.substr(0, 3));
+    for (int k = 0; k < n && k < 8; ++k) {
+      const std::string item = l.substr(4 + 7 * static_cast<std::size_t>(k), 7);  // "R01  1 "
+      const int slot = std::stoi(item.substr(1, 2));
+      const int fcn = std::stoi(item.substr(3, 3));
+      EXPECT_EQ(dec->converter().glonass_fcn(slot), fcn) << item;
+      ++glo;
+    }
+  }
+  EXPECT_EQ(glo, 8);
+  EXPECT_EQ(dec->converter().glonass_fcn(5), RawxObsConverter::kUnknownGlonassFcn);
   delete dec;
 }
 
