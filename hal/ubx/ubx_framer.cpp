@@ -9,9 +9,11 @@ namespace skyray::hal {
 void UbxFramerBase::reset() {
   stats_.bytes_skipped += end_ - head_;
   head_ = end_ = 0;
+  wanted_ = 0;
 }
 
 void UbxFramerBase::flush() {
+  wanted_ = 0;
   while (head_ != end_) {
     ++stats_.bytes_skipped;
     drop(1);
@@ -100,7 +102,8 @@ void UbxFramerBase::feed(const std::uint8_t* data, std::size_t n) {
     }
     // Copy only what the current candidate needs, so the buffer holds at most
     // one candidate frame (plus bytes replayed after a rejection).
-    std::size_t want = bytes_wanted();
+    // wanted_ caches what the candidate still needs from an earlier call.
+    std::size_t want = wanted_ != 0 ? wanted_ : bytes_wanted();
     if (want == 0) want = 1;
     if (end_ + want > cap_) {
       // Compact: the candidate starts at head_; its total fits cap_ by construction.
@@ -115,6 +118,13 @@ void UbxFramerBase::feed(const std::uint8_t* data, std::size_t n) {
     end_ += take;
     data += take;
     n -= take;
+    // Nothing to decide before the candidate has all the bytes it asked for
+    // (keeps 1-byte feeding cheap; the result is the same either way).
+    if (take < want) {
+      wanted_ = want - take;
+      return;
+    }
+    wanted_ = 0;
     parse_buffer();
   }
 }

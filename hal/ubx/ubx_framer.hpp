@@ -63,6 +63,7 @@ class UbxFramerBase {
   UbxFrameHandler* handler_;
   std::size_t head_ = 0;  ///< first unconsumed byte in buf_
   std::size_t end_ = 0;   ///< one past the last buffered byte
+  std::size_t wanted_ = 0;  ///< bytes the candidate still needs (0 = recompute)
   UbxFramerStats stats_;
 };
 
