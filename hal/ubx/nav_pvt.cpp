@@ -11,6 +11,13 @@ std::int32_t q_i32(double v, double unit) { return static_cast<std::int32_t>(std
 std::uint32_t q_u32(double v, double unit) { return static_cast<std::uint32_t>(std::lround(v / unit)); }
 }  // namespace
 
+bool NavPvt::gpst(GnssTime* out) const {
+  if (out == nullptr || (valid & 0x03u) != 0x03u) return false;
+  const GnssTime utc = from_calendar(year, month, day, hour, minute, static_cast<double>(second) + nano_ns * 1e-9);
+  *out = utc_to_gpst(utc);
+  return true;
+}
+
 Status decode_nav_pvt(const std::uint8_t* payload, std::size_t length, NavPvt* out) {
   if (out == nullptr || (payload == nullptr && length > 0)) return Status::kInvalidArgument;
   if (length < kNavPvtMinBytes) return Status::kMalformed;

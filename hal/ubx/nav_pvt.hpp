@@ -6,6 +6,7 @@
 
 #include "core/common/result.hpp"
 #include "core/common/status.hpp"
+#include "core/time/gnss_time.hpp"
 
 namespace skyray::hal {
 
@@ -43,6 +44,9 @@ struct NavPvt {
   /// Use the fix only when gnssFixOK is set, not just because fixType == 3.
   bool gnss_fix_ok() const { return (flags & 0x01u) != 0; }
   int carrier_solution() const { return (flags >> 6) & 0x03; }
+  /// Epoch as GPST from the UTC date/time + nano (leap seconds from core's table).
+  /// False unless validDate and validTime are set.
+  bool gpst(GnssTime* out) const;
 };
 
 /// kMalformed if the payload is shorter than 84 bytes.

@@ -70,6 +70,17 @@ TEST(NavPvt, DecodesEveryFieldInItsUnit) {
   EXPECT_TRUE(v.has_vehicle_heading);
   EXPECT_NEAR(v.head_veh_deg, -90.0, 1e-9);
   EXPECT_NEAR(v.mag_dec_deg, -2.5, 1e-9);
+  // 2024-08-13 (Tuesday of GPS week 2327) 14:09:53 UTC - 123456 ns, GPS-UTC = 18 s:
+  // TOW = 2*86400 + 14*3600 + 9*60 + 53 + 18 - 0.000123456 s, the iTOW of the payload.
+  GnssTime t;
+  ASSERT_TRUE(v.gpst(&t));
+  int week = 0;
+  double tow = 0.0;
+  t.to_week_tow(&week, &tow);
+  EXPECT_EQ(week, 2327);
+  EXPECT_NEAR(tow, 223811.0 - 0.000123456, 1e-9);
+  v.valid = 0x01;
+  EXPECT_FALSE(v.gpst(&t));
 }
 
 TEST(NavPvt, OldShortPayloadAndTruncation) {
