@@ -50,6 +50,13 @@ constexpr BitField kCis = bits2(true, at(2, 163), 9, at(2, 180), 9);
 constexpr BitField kIdot = bits2(true, at(2, 189), 13, at(2, 210), 1);
 constexpr BitField kOmega0 = bits2(true, at(2, 211), 21, at(2, 240), 11);
 constexpr BitField kOmega = bits2(true, at(2, 251), 11, at(2, 270), 21);
+// Ionosphere, subframe 1 words 5-8 (BDS-SIS-ICD-2.0 Figure 5-4).
+constexpr BitField kAlpha[4] = {bits_s(at(0, 126), 8), bits_s(at(0, 134), 8), bits_s(at(0, 150), 8),
+                                bits_s(at(0, 158), 8)};
+constexpr BitField kBeta[4] = {bits2(true, at(0, 166), 6, at(0, 180), 2), bits_s(at(0, 182), 8),
+                               bits_s(at(0, 190), 8), bits2(true, at(0, 198), 4, at(0, 210), 4)};
+constexpr int kAlphaExp[4] = {-30, -27, -24, -24};
+constexpr int kBetaExp[4] = {11, 14, 16, 16};
 }  // namespace d1
 
 // D2 pages: page p is stored at index p-1.
@@ -241,6 +248,23 @@ Status bds_decode_d2(const BdsSubframe pages[kBdsD2Pages], SatId sat, KeplerEphe
   set_times(&e, static_cast<int>(f.get(d2::kWeek)), static_cast<double>(sow1), toc_s);
   *eph = e;
   return Status::kOk;
+}
+
+Status bds_decode_d1_klobuchar(const BdsSubframe& sf1, KlobucharParams* ion) {
+  if (ion == nullptr) return Status::kInvalidArgument;
+  if (bds_subframe_id(sf1) != 1) return Status::kMalformed;
+  for (int k = 0; k < 4; ++k) {
+    ion->alpha[k] = get_scaled(sf1.bits, kBdsBits, d1::kAlpha[k], p2(d1::kAlphaExp[k]));
+    ion->beta[k] = get_scaled(sf1.bits, kBdsBits, d1::kBeta[k], p2(d1::kBetaExp[k]));
+  }
+  return Status::kOk;
+}
+
+void bds_encode_d1_klobuchar(const KlobucharParams& ion, BdsSubframe* sf1) {
+  for (int k = 0; k < 4; ++k) {
+    set_scaled(sf1->bits, kBdsBits, d1::kAlpha[k], ion.alpha[k], p2(d1::kAlphaExp[k]));
+    set_scaled(sf1->bits, kBdsBits, d1::kBeta[k], ion.beta[k], p2(d1::kBetaExp[k]));
+  }
 }
 
 void bds_encode_d1(const KeplerEphemeris& e, BdsSubframe sf[3]) {

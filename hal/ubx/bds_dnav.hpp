@@ -42,6 +42,11 @@ Status bds_decode_d1(const BdsSubframe sf[3], SatId sat, KeplerEphemeris* eph);
 /// D2: pages[k] is subframe 1 page k+1 (page 2 is unused); SOW +3 s per page.
 Status bds_decode_d2(const BdsSubframe pages[kBdsD2Pages], SatId sat, KeplerEphemeris* eph);
 
+/// Klobuchar alpha/beta broadcast in every D1 subframe 1 (BDS-SIS-ICD-2.0
+/// 5.2.4.7, GPS scale factors). kMalformed if `sf1` is not subframe 1.
+Status bds_decode_d1_klobuchar(const BdsSubframe& sf1, KlobucharParams* ion);
+void bds_encode_d1_klobuchar(const KlobucharParams& ion, BdsSubframe* sf1);
+
 /// Encoders at broadcast resolution; ttr gives the SOW of subframe 1 / page 1.
 void bds_encode_d1(const KeplerEphemeris& eph, BdsSubframe sf[3]);
 void bds_encode_d2(const KeplerEphemeris& eph, BdsSubframe pages[kBdsD2Pages]);

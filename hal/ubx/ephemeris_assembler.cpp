@@ -123,6 +123,7 @@ Status EphemerisAssembler::add_bds(const SfrbxMessage& msg, SatId sat, Assembler
     return report(eph, &st.last, out);
   }
   if (id > 3) return Status::kOk;  // almanac subframes
+  if (id == 1 && bds_decode_d1_klobuchar(sf, &out->ion_bds) == Status::kOk) out->has_klobuchar_bds = true;
   BdsD1State& st = bds_d1_[sat.prn - 1];
   st.sf[id - 1] = sf;
   st.have = static_cast<std::uint8_t>(st.have | (1u << (id - 1)));

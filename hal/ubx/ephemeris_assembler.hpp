@@ -20,8 +20,10 @@ namespace skyray::hal {
 struct AssemblerOutput {
   bool has_ephemeris = false;
   KeplerEphemeris eph;
-  bool has_klobuchar = false;
+  bool has_klobuchar = false;  ///< GPS LNAV subframe 4 page 18
   KlobucharParams ion_gps;
+  bool has_klobuchar_bds = false;  ///< BDS D1 subframe 1
+  KlobucharParams ion_bds;
 };
 
 struct AssemblerStats {

@@ -29,6 +29,7 @@ void UbxDecoder::on_frame(const UbxFrame& f) {
     assembler_.add(sfrbx_, &assembled_);
     if (sink_ != nullptr && assembled_.has_ephemeris) sink_->on_ephemeris(assembled_.eph);
     if (sink_ != nullptr && assembled_.has_klobuchar) sink_->on_klobuchar(assembled_.ion_gps);
+    if (sink_ != nullptr && assembled_.has_klobuchar_bds) sink_->on_klobuchar_bds(assembled_.ion_bds);
   } else if (f.msg_class == ubx_msg::kClassNav && f.msg_id == ubx_msg::kIdNavPvt) {
     ++stats_.nav_pvt;
     const Status s = decode_nav_pvt(f.payload, f.length, &pvt_);

@@ -23,7 +23,8 @@ class UbxMessageSink {
   virtual void on_obs_epoch(const ObsEpoch&) {}
   virtual void on_sfrbx(const SfrbxMessage&) {}
   virtual void on_ephemeris(const KeplerEphemeris&) {}
-  virtual void on_klobuchar(const KlobucharParams&) {}
+  virtual void on_klobuchar(const KlobucharParams&) {}      ///< GPS (LNAV SF4 page 18)
+  virtual void on_klobuchar_bds(const KlobucharParams&) {}  ///< BeiDou (D1 SF1)
   virtual void on_nav_pvt(const NavPvt&) {}
 
  protected:

@@ -87,9 +87,10 @@ void expect_params(const KeplerEphemeris& got, const KeplerEphemeris& want, cons
 /// Collects ephemerides decoded from a UBX byte stream.
 struct EphSink : UbxMessageSink {
   std::vector<KeplerEphemeris> eph;
-  std::vector<KlobucharParams> ion;
+  std::vector<KlobucharParams> ion, ion_bds;
   void on_ephemeris(const KeplerEphemeris& e) override { eph.push_back(e); }
   void on_klobuchar(const KlobucharParams& k) override { ion.push_back(k); }
+  void on_klobuchar_bds(const KlobucharParams& k) override { ion_bds.push_back(k); }
 };
 
 void append_sfrbx(std::vector<std::uint8_t>* stream, std::uint8_t gnss_id, std::uint8_t sv_id, std::uint8_t sig_id,
@@ -173,6 +174,33 @@ TEST(EphemerisRoundTrip, GpsKlobucharFromHongKongRinexHeader) {
   }
   // By hand: the header prints alpha0 = 9.3132D-09, which is 10 LSBs of 2^-30 s.
   EXPECT_NEAR(sink.ion[0].alpha[0], 10.0 * p2(-30), 1e-20);
+}
+
+TEST(EphemerisRoundTrip, BeidouKlobucharFromHongKongRinexHeader) {
+  const auto nav = test::read_rinex_nav_mini(test::shared_data("hk-tst-2019-m8t-drive/hksc1180.19b"));
+  ASSERT_TRUE(nav.ion_bds_found);
+  KeplerEphemeris e = nav.eph.at(0);
+  for (const auto& x : nav.eph)
+    if (!bds_is_geo(x.sat.prn)) e = x;  // a D1 satellite
+  BdsSubframe sf[3];
+  bds_encode_d1(e, sf);
+  bds_encode_d1_klobuchar(nav.ion_bds, &sf[0]);
+  std::vector<std::uint8_t> stream;
+  std::uint32_t words[10];
+  bds_unpack_words(sf[0], words);
+  append_sfrbx(&stream, 3, e.sat.prn, 0, words, 10);
+  EphSink sink;
+  UbxDecoder dec(&sink);
+  dec.feed(stream.data(), stream.size());
+  ASSERT_EQ(sink.ion_bds.size(), 1u);
+  const int a_exp[4] = {-30, -27, -24, -24}, b_exp[4] = {11, 14, 16, 16};  // BDS-SIS-ICD-2.0 Table 5-8
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_WITHIN_LSB(sink.ion_bds[0].alpha[k], nav.ion_bds.alpha[k], p2(a_exp[k]));
+    EXPECT_WITHIN_LSB(sink.ion_bds[0].beta[k], nav.ion_bds.beta[k], p2(b_exp[k]));
+  }
+  // By hand: BDSB beta0 = 1.2493D+05 = 61 LSBs of 2^11 (124 928), negative beta3 keeps its sign.
+  EXPECT_EQ(sink.ion_bds[0].beta[0], 61.0 * 2048.0);
+  EXPECT_LT(sink.ion_bds[0].beta[3], 0.0);
 }
 
 TEST(EphemerisRoundTrip, BeidouD1AndD2FromHongKongRinex) {

@@ -20,6 +20,8 @@ struct RinexNavMini {
   std::vector<KeplerEphemeris> eph;
   KlobucharParams ion_gps;
   bool ion_gps_found = false;
+  KlobucharParams ion_bds;
+  bool ion_bds_found = false;
 };
 
 inline double rinex_number(const std::string& line, std::size_t col, std::size_t width = 19) {
@@ -44,6 +46,11 @@ inline RinexNavMini read_rinex_nav_mini(const std::string& path) {
       double* dst = l[3] == 'A' ? out.ion_gps.alpha : out.ion_gps.beta;
       for (int k = 0; k < 4; ++k) dst[k] = rinex_number(l, 5 + 12 * static_cast<std::size_t>(k), 12);
       out.ion_gps_found = true;
+    }
+    if (l.rfind("BDSA", 0) == 0 || l.rfind("BDSB", 0) == 0) {
+      double* dst = l[3] == 'A' ? out.ion_bds.alpha : out.ion_bds.beta;
+      for (int k = 0; k < 4; ++k) dst[k] = rinex_number(l, 5 + 12 * static_cast<std::size_t>(k), 12);
+      out.ion_bds_found = true;
     }
   }
   while (i + 7 < lines.size()) {
