@@ -1,5 +1,5 @@
 // skyray spp: single point positioning over a RINEX observation file.
-#include "ports/cli/spp_command.hpp"
+#include "ports/cli/command_registry.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -301,5 +301,7 @@ int run_spp(int argc, char** argv) {
   }
   return 0;
 }
+
+SKYRAY_REGISTER_COMMAND("spp", "spp <obs.rnx> <nav>... [--systems G,C,E,R,J] [--mask-deg 15] [--weighting rtklib|gogps] [--gate rtklib|none] --out solution.csv", run_spp);
 
 }  // namespace skyray::cli
