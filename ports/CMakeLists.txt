@@ -5,9 +5,9 @@ add_library(skyray_ports STATIC
   rinex/rinex_nav_reader.cpp
   rinex/rinex_obs_reader.cpp
 )
-target_link_libraries(skyray_ports PUBLIC skyray_core)
+target_link_libraries(skyray_ports PUBLIC skyray_core skyray_hal)
 skyray_target_options(skyray_ports)
-target_sources(skyray_ports PRIVATE io/solution_writer.cpp io/track_readers.cpp io/error_stats.cpp io/kml_writer.cpp)
+target_sources(skyray_ports PRIVATE io/solution_writer.cpp io/track_readers.cpp io/error_stats.cpp io/kml_writer.cpp io/nmea_output.cpp)
 
 # dataset.yaml loader: yaml-cpp on the host (a well-kept parser beats a hand-written one);
 # cross builds for the ECU test targets have no yaml-cpp and leave it out.

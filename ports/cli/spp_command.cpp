@@ -14,6 +14,7 @@
 #include "ports/common/fixed_fields.hpp"
 #include "ports/io/error_stats.hpp"
 #include "ports/io/kml_writer.hpp"
+#include "ports/io/nmea_output.hpp"
 #include "ports/io/solution_writer.hpp"
 #include "ports/io/track_readers.hpp"
 #include "ports/rinex/rinex_nav_reader.hpp"
@@ -58,7 +59,7 @@ void print_stats_row(const char* name, const ports::ErrorStats& s, int solved, i
 
 int run_spp(int argc, char** argv) {
   std::vector<std::string> positional;
-  std::string out_path, pos_path, kml_path, ecef_path, truth_path, ref_pos_path, truth_ecef;
+  std::string out_path, pos_path, kml_path, nmea_path, ecef_path, truth_path, ref_pos_path, truth_ecef;
   SppOptions opt;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -81,6 +82,10 @@ int run_spp(int argc, char** argv) {
       const char* v = value("--ecef");
       if (!v) return usage(nullptr);
       ecef_path = v;
+    } else if (a == "--nmea") {
+      const char* v = value("--nmea");
+      if (!v) return usage(nullptr);
+      nmea_path = v;
     } else if (a == "--kml") {
       const char* v = value("--kml");
       if (!v) return usage(nullptr);
@@ -162,6 +167,11 @@ int run_spp(int argc, char** argv) {
     return 2;
   }
 
+  ports::NmeaFileWriter nmea;
+  if (!nmea_path.empty() && !nmea.open(nmea_path)) {
+    std::fprintf(stderr, "skyray spp: %s: cannot write\n", nmea_path.c_str());
+    return 2;
+  }
   ports::KmlWriter kml;
   if (!kml_path.empty() && !kml.open(kml_path, positional[0])) {
     std::fprintf(stderr, "skyray spp: %s: cannot write\n", kml_path.c_str());
@@ -206,6 +216,7 @@ int run_spp(int argc, char** argv) {
       std::fprintf(ecef, "%.17g,%.17g,%.17g,%.17g,%s\n", sol->time.to_seconds(), sol->pos_ecef_m.x(), sol->pos_ecef_m.y(),
                    sol->pos_ecef_m.z(), ports::solution_status_name(sol->status));
     pos.write(*sol);
+    nmea.write(*sol);
     if (sol->status == Status::kOk) {
       ++solved;
       const Geodetic g = ecef_to_geodetic(sol->pos_ecef_m);
@@ -219,6 +230,7 @@ int run_spp(int argc, char** argv) {
   csv.close();
   pos.close();
   kml.close();
+  nmea.close();
   if (ecef != nullptr) std::fclose(ecef);
   std::fprintf(stderr, "skyray spp: %d epochs, %d solved -> %s\n", epochs, solved, out_path.c_str());
   if (epochs == 0) {
