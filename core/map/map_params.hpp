@@ -1,0 +1,84 @@
+// Every threshold of the sliding-window map, the ray marcher and the reflector
+// search, with its default and unit (PX4-ECL "one parameters struct" style).
+// Defaults are argued in docs/map.md; the paper (Wen & Hsu) gives only
+// N_sw = 200 and D_thres = 250 m, the rest are docs/algorithms.md section 4 [REC].
+#pragma once
+#include <cstdint>
+
+namespace skyray {
+
+/// How Alg. 2 decides "blocked" along a ray.
+enum class MarchMode : std::uint8_t {
+  kFixedStep,  ///< paper Alg. 2: steps of step_m, neighbourhood count > count_threshold
+  kVoxelDda,   ///< exact voxel traversal (Amanatides-Woo 3D-DDA), voxel count > dda_count_threshold
+};
+
+/// How the NLOS delay is computed from the reflection point P (relative to the antenna).
+enum class DelayModel : std::uint8_t {
+  kGeneral,    ///< docs/algorithms.md section 3: delta = |P| - P.u (exact for a specular point)
+  kPaperEq6,   ///< paper eq. 6 taken literally: |P| sec(e) (1 + cos 2e) = 2 |P| cos(e)
+};
+
+/// Which candidate of Alg. 3 wins.
+enum class ReflectorRule : std::uint8_t {
+  kClosest,    ///< paper Alg. 3 step 5: the candidate closest to the antenna
+  kSpecular,   ///< beyond the paper (c): closest candidate whose local plane mirrors the satellite ray
+};
+
+struct MapParams {
+  // --- grid -----------------------------------------------------------------
+  double voxel_size_m = 0.5;        ///< edge of a hash voxel [m]; 0.25..1.0 accepted
+  std::uint32_t max_probe = 32;     ///< linear-probing bound [slots]; full policy: point dropped+counted
+  double max_load = 0.85;           ///< new voxels refused above this fill ratio of the table [-]
+  // --- insert-time filters (all evaluated in the LiDAR frame) ---------------
+  double max_range_m = 120.0;       ///< points farther than this from the sensor are dropped [m]
+  double min_range_m = 0.5;         ///< points closer than this are dropped (mount, rain) [m]
+  double lidar_height_m = 1.9;      ///< LiDAR origin above the road plane [m]
+  double ground_band_m = 0.25;      ///< points below road plane + band are ground, dropped [m]
+  double ego_min_x_m = -3.0, ego_max_x_m = 2.0;   ///< ego-vehicle crop box, LiDAR frame [m]
+  double ego_min_y_m = -1.2, ego_max_y_m = 1.2;
+  double ego_min_z_m = -2.5, ego_max_z_m = 0.3;
+  double downsample_m = 0.0;        ///< per-frame voxel filter edge; 0 = off [m]
+  double max_pose_jump_m = 50.0;    ///< larger jump between frames clears the window [m]
+  double quat_norm_tolerance = 1e-2;  ///< | |q| - 1 | up to this is renormalised, above: frame rejected
+  // --- ray march (Alg. 2) ----------------------------------------------------
+  MarchMode march_mode = MarchMode::kFixedStep;
+  double step_m = 0.5;              ///< Delta d_pix [m]
+  double max_distance_m = 250.0;    ///< D_thres [m]
+  std::uint32_t count_threshold = 3;  ///< N_thres: blocked when N_k > this [points]
+  std::uint32_t dda_count_threshold = 1;  ///< DDA: blocked when a voxel count > this [points]
+  double start_offset_m = 0.5;      ///< first step from the antenna [m]
+  // --- reflector search (Alg. 3) --------------------------------------------
+  double azimuth_res_deg = 1.0;     ///< alpha_res [deg]
+  double clearance_offset_m = 1.0;  ///< restart of the clearance march beyond P toward the satellite [m]
+  ReflectorRule reflector_rule = ReflectorRule::kClosest;
+  /// Sweep azimuth within +-90 deg of (satellite azimuth + 180 deg): the reflector
+  /// must lie on the far side from the satellite (docs/algorithms.md section 4 option).
+  bool require_facing = true;
+  DelayModel delay_model = DelayModel::kGeneral;
+  double specular_tolerance_deg = 5.0;  ///< mirrored satellite ray vs. ray to the antenna [deg]
+  std::uint32_t specular_min_points = 6;  ///< plane fit needs this many points in the 3x3x3 block
+  // --- beyond the paper (a): free-space carving -------------------------------
+  bool carving = true;              ///< beams clear the occupied voxels they pass
+  double carve_margin_m = 1.0;      ///< stop carving this far before a beam's return [m]
+  double carve_max_range_m = 60.0;  ///< carve at most this far along a beam (no-return beams too) [m]
+  std::uint32_t carve_beam_stride = 4;  ///< use every n-th beam of a frame for carving [-]
+  bool carve_ego_volume = true;     ///< the vehicle's own box (at each pose) is free space
+  // --- beyond the paper (b): unobserved space ---------------------------------
+  bool unobserved_outcome = true;   ///< report "likely blocked" above occupied, never-observed columns
+  std::uint32_t unobserved_column_depth = 2;  ///< occupied voxel within this many voxels below [-]
+
+  /// The paper's method literally: every improvement off.
+  static MapParams paper() {
+    MapParams p;
+    p.carving = false;
+    p.carve_ego_volume = false;
+    p.unobserved_outcome = false;
+    p.reflector_rule = ReflectorRule::kClosest;
+    p.require_facing = false;
+    p.delay_model = DelayModel::kPaperEq6;
+    return p;
+  }
+};
+
+}  // namespace skyray

@@ -1,0 +1,195 @@
+#include "core/map/ray_marcher.hpp"
+
+#include <cmath>
+
+#include "core/map/voxel_dda.hpp"
+
+namespace skyray {
+namespace {
+
+bool finite_vec(const Eigen::Vector3d& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+
+}  // namespace
+
+MarchResult RayMarcher::march(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
+                              Span<std::uint16_t> profile) const {
+  const MapParams& p = map_->params();
+  return march_from(origin, dir, p.start_offset_m, p.march_mode, profile);
+}
+
+MarchResult RayMarcher::march_from(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double start_m,
+                                   MarchMode mode, Span<std::uint16_t> profile) const {
+  MarchResult r;
+  const double n = dir.norm();
+  if (!finite_vec(origin) || !std::isfinite(n) || std::fabs(n - 1.0) > 1e-3 || !std::isfinite(start_m) ||
+      start_m < 0.0) {
+    r.status = Status::kInvalidArgument;
+    return r;
+  }
+  const Eigen::Vector3d u = dir / n;
+  return mode == MarchMode::kVoxelDda ? march_dda(origin, u, start_m, profile)
+                                      : march_fixed(origin, u, start_m, profile);
+}
+
+bool RayMarcher::unobserved_above_column(const VoxelKey& k) const {
+  const VoxelGrid& g = map_->grid();
+  const std::uint32_t oldest = map_->ring().size() > 0 ? map_->ring().frame(0).seq : 0u;
+  const std::uint32_t depth = map_->params().unobserved_column_depth;
+  for (std::uint32_t d = 1; d <= depth; ++d) {
+    const VoxelKey below{k.x, k.y, k.z - static_cast<std::int32_t>(d)};
+    if (!g.brick_occupied(below)) continue;
+    const VoxelSlot* s = g.find(below);
+    if (s == nullptr || VoxelGrid::effective_count(*s) == 0) continue;
+    // The top of this occupied column: observed if some beam of the window
+    // crossed the voxel above it.
+    return s->above_free_seq == 0 || s->above_free_seq < oldest;
+  }
+  return false;
+}
+
+MarchResult RayMarcher::march_fixed(const Eigen::Vector3d& o, const Eigen::Vector3d& u, double start_m,
+                                    Span<std::uint16_t> profile) const {
+  MarchResult r;
+  const MapParams& prm = map_->params();
+  const VoxelGrid& g = map_->grid();
+  const double v = prm.voxel_size_m;
+  const double inv = 1.0 / v;
+  const double step = prm.step_m;
+  // The 2x2x2 block of a step point p starts at floor(p/v - 1/2); once that
+  // exceeds the top voxel and the ray climbs, nothing can be found any more.
+  const double top_z_m = (static_cast<double>(g.top_z_index()) + 1.5) * v;
+  const bool climbing = u.z() >= 0.0;
+  const auto n_steps = static_cast<std::uint32_t>(std::floor((prm.max_distance_m - start_m) / step)) + 1u;
+  const double brick_m = v * (1 << kBrickShift);
+  r.distance_m = prm.max_distance_m;
+  std::uint32_t k = 0;
+  for (; k < n_steps; ++k) {
+    const double d = start_m + k * step;
+    const Eigen::Vector3d pt = o + d * u;
+    if (climbing && pt.z() > top_z_m) {
+      r.left_top = true;
+      r.distance_m = d;
+      break;
+    }
+    ++r.steps;
+    const VoxelKey b{voxel_index(pt.x() * inv - 0.5, 1.0), voxel_index(pt.y() * inv - 0.5, 1.0),
+                     voxel_index(pt.z() * inv - 0.5, 1.0)};
+    const bool one_brick = (b.x >> kBrickShift) == ((b.x + 1) >> kBrickShift) &&
+                           (b.y >> kBrickShift) == ((b.y + 1) >> kBrickShift) &&
+                           (b.z >> kBrickShift) == ((b.z + 1) >> kBrickShift);
+    if (one_brick && !g.brick_occupied(b)) {
+      if (k < profile.size()) profile[k] = 0;
+      // Skip every step whose block stays in this empty brick: block base in
+      // [B0, B0+6] per axis <=> p in [(B0+0.5) v, (B0+7.5) v).
+      const Eigen::Vector3d lo(((b.x >> kBrickShift) * 8 + 0.5) * v, ((b.y >> kBrickShift) * 8 + 0.5) * v,
+                               ((b.z >> kBrickShift) * 8 + 0.5) * v);
+      const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m - v);
+      const double t_exit = ray_box_exit_m(o, u, lo, hi);
+      const double k_last = std::floor((t_exit - start_m) / step);  // last step still inside
+      if (k_last > static_cast<double>(k)) {
+        const auto k_new = k_last >= static_cast<double>(n_steps) ? n_steps : static_cast<std::uint32_t>(k_last);
+        for (std::uint32_t j = k + 1; j <= k_new && j < profile.size(); ++j) profile[j] = 0;
+        k = k_new;  // loop increment moves to the first step outside
+      }
+      continue;
+    }
+    std::uint32_t n = 0;
+    const VoxelSlot* hit[8] = {};
+    VoxelKey hk[8];
+    int nh = 0;
+    for (int c = 0; c < 8; ++c) {
+      const VoxelKey q{b.x + (c & 1), b.y + ((c >> 1) & 1), b.z + ((c >> 2) & 1)};
+      if (!g.brick_occupied(q)) continue;
+      const VoxelSlot* s = g.find(q);
+      if (s == nullptr) continue;
+      const std::uint32_t ec = VoxelGrid::effective_count(*s);
+      if (ec == 0) continue;
+      n += ec;
+      hit[nh] = s;
+      hk[nh] = q;
+      ++nh;
+    }
+    if (k < profile.size()) profile[k] = static_cast<std::uint16_t>(n > 65535u ? 65535u : n);
+    if (n > prm.count_threshold) {
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (int i = 0; i < nh; ++i) {
+        const double c = hit[i]->count;
+        sum += c * Eigen::Vector3d(hk[i].x * v, hk[i].y * v, hk[i].z * v) +
+               0.01 * Eigen::Vector3d(hit[i]->sum_cm[0], hit[i]->sum_cm[1], hit[i]->sum_cm[2]);
+      }
+      r.outcome = RayOutcome::kNlos;
+      r.distance_m = d;
+      r.blocking_count = n;
+      r.blocking_point_m = sum / static_cast<double>(n);
+      break;
+    }
+    if (prm.unobserved_outcome && climbing) {
+      const VoxelKey here{voxel_index(pt.x(), inv), voxel_index(pt.y(), inv), voxel_index(pt.z(), inv)};
+      if (g.effective_count(here) == 0 && unobserved_above_column(here)) {
+        r.outcome = RayOutcome::kLikelyBlocked;
+        r.distance_m = d;
+        r.blocking_point_m = pt;
+        break;
+      }
+    }
+  }
+  // Steps 0..k were covered (evaluated or skipped as empty).
+  const std::size_t covered = k < n_steps ? std::size_t{k} + 1 : std::size_t{n_steps};
+  r.profile_size = static_cast<std::uint32_t>(covered < profile.size() ? covered : profile.size());
+  return r;
+}
+
+MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3d& u, double start_m,
+                                  Span<std::uint16_t> profile) const {
+  MarchResult r;
+  const MapParams& prm = map_->params();
+  const VoxelGrid& g = map_->grid();
+  const double v = prm.voxel_size_m;
+  const double brick_m = v * (1 << kBrickShift);
+  const std::int32_t top = g.top_z_index();
+  const bool climbing = u.z() >= 0.0;
+  VoxelDda dda;
+  dda.init(o, u, start_m, v);
+  r.distance_m = prm.max_distance_m;
+  const auto max_iter = static_cast<std::uint32_t>(3.0 * prm.max_distance_m / v) + 8u;
+  std::uint32_t written = 0;
+  for (std::uint32_t it = 0; it < max_iter && dda.t_m <= prm.max_distance_m; ++it) {
+    if (climbing && dda.key.z > top) {
+      r.left_top = true;
+      r.distance_m = dda.t_m;
+      break;
+    }
+    ++r.steps;
+    if (!g.brick_occupied(dda.key)) {
+      const Eigen::Vector3d lo((dda.key.x >> kBrickShift) * brick_m, (dda.key.y >> kBrickShift) * brick_m,
+                               (dda.key.z >> kBrickShift) * brick_m);
+      const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m);
+      const double t_exit = ray_box_exit_m(o, u, lo, hi);
+      if (!(t_exit <= prm.max_distance_m)) break;
+      dda.init(o, u, t_exit + 1e-6, v);
+      continue;
+    }
+    const VoxelSlot* s = g.find(dda.key);
+    const std::uint32_t c = s == nullptr ? 0u : VoxelGrid::effective_count(*s);
+    if (written < profile.size()) profile[written++] = static_cast<std::uint16_t>(c > 65535u ? 65535u : c);
+    if (c > prm.dda_count_threshold) {
+      r.outcome = RayOutcome::kNlos;
+      r.distance_m = dda.t_m;
+      r.blocking_count = c;
+      r.blocking_point_m = Eigen::Vector3d(dda.key.x * v, dda.key.y * v, dda.key.z * v) +
+                           0.01 / c * Eigen::Vector3d(s->sum_cm[0], s->sum_cm[1], s->sum_cm[2]);
+      break;
+    }
+    if (prm.unobserved_outcome && climbing && c == 0 && unobserved_above_column(dda.key)) {
+      r.outcome = RayOutcome::kLikelyBlocked;
+      r.distance_m = dda.t_m;
+      r.blocking_point_m = o + dda.t_m * u;
+      break;
+    }
+    dda.next();
+  }
+  r.profile_size = written;
+  return r;
+}
+
+}  // namespace skyray

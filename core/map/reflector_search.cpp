@@ -1,0 +1,80 @@
+#include "core/map/reflector_search.hpp"
+
+#include <cmath>
+
+#include "core/geo/wgs84.hpp"
+#include "core/map/plane_fit.hpp"
+#include "core/map/ray_frame.hpp"
+
+namespace skyray {
+
+double nlos_delay_m(const Eigen::Vector3d& p_rel, const Eigen::Vector3d& u_sat, double el_rad, DelayModel model) {
+  const double r = p_rel.norm();
+  if (model == DelayModel::kPaperEq6) {
+    // eq. 6: |p| sec(e) + |p| sec(e) cos(2e) = 2 |p| cos(e)
+    return r / std::cos(el_rad) * (1.0 + std::cos(2.0 * el_rad));
+  }
+  return r - p_rel.dot(u_sat);
+}
+
+ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowMap& map,
+                                 const Eigen::Vector3d& antenna, const Eigen::Matrix3d& r_map_enu,
+                                 double sat_az_rad, double sat_el_rad, Span<ReflectorCandidate> out) {
+  ReflectorResult res;
+  const MapParams& prm = map.params();
+  if (!antenna.allFinite() || !r_map_enu.allFinite() || !std::isfinite(sat_az_rad) || !std::isfinite(sat_el_rad) ||
+      std::fabs(sat_el_rad) > 0.5 * kPi) {
+    res.status = Status::kInvalidArgument;
+    return res;
+  }
+  const Eigen::Vector3d u_sat = (r_map_enu * enu_direction(sat_az_rad, sat_el_rad)).normalized();
+  const auto n_az = static_cast<std::uint32_t>(std::ceil(360.0 / prm.azimuth_res_deg - 1e-9));
+  const double cos_tol = std::cos(prm.specular_tolerance_deg * kDegToRad);
+  const double v = prm.voxel_size_m;
+  const double inv = 1.0 / v;
+  double best_d = 1e300;
+  for (std::uint32_t i = 0; i < n_az; ++i) {
+    const double az_deg = i * prm.azimuth_res_deg;
+    if (prm.require_facing && std::cos(az_deg * kDegToRad - sat_az_rad) > 0.0) continue;
+    const Eigen::Vector3d dir = (r_map_enu * enu_direction(az_deg * kDegToRad, sat_el_rad)).normalized();
+    const MarchResult hit = marcher.march_from(antenna, dir, prm.start_offset_m, prm.march_mode, {});
+    if (hit.outcome != RayOutcome::kNlos) continue;
+    ++res.blocked_rays;
+    const Eigen::Vector3d p = hit.blocking_point_m;
+    const MarchResult up = marcher.march_from(p + prm.clearance_offset_m * u_sat, u_sat, 0.0, prm.march_mode, {});
+    if (up.outcome != RayOutcome::kLos) continue;
+    ++res.candidates;
+    ReflectorCandidate c;
+    c.azimuth_deg = az_deg;
+    c.point_m = p;
+    c.distance_m = (p - antenna).norm();
+    c.delay_m = nlos_delay_m(p - antenna, u_sat, sat_el_rad, prm.delay_model);
+    // Specular check (c): mirror the incoming travel direction -u about the
+    // local plane and compare it with the direction from P to the antenna.
+    const VoxelKey pk{voxel_index(p.x(), inv), voxel_index(p.y(), inv), voxel_index(p.z(), inv)};
+    const LocalPlane pl = fit_local_plane(map.grid(), pk, v, prm.specular_min_points);
+    if (pl.valid) {
+      Eigen::Vector3d nrm = pl.normal;
+      const Eigen::Vector3d to_ant = (antenna - p).normalized();
+      if (nrm.dot(to_ant) < 0.0) nrm = -nrm;  // face toward the antenna
+      const Eigen::Vector3d d_in = -u_sat;
+      const Eigen::Vector3d d_out = d_in - 2.0 * d_in.dot(nrm) * nrm;
+      const double cosang = d_out.dot(to_ant);
+      c.mirror_error_deg = std::acos(std::fmax(-1.0, std::fmin(1.0, cosang))) * kRadToDeg;
+      c.specular_ok = nrm.dot(u_sat) > 0.0 && cosang >= cos_tol;
+    }
+    if (res.candidates_written < out.size()) out[res.candidates_written++] = c;
+    if (prm.reflector_rule == ReflectorRule::kSpecular && !c.specular_ok) {
+      ++res.specular_rejected;
+      continue;
+    }
+    if (c.distance_m < best_d) {
+      best_d = c.distance_m;
+      res.best = c;
+      res.found = true;
+    }
+  }
+  return res;
+}
+
+}  // namespace skyray

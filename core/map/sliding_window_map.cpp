@@ -1,0 +1,286 @@
+#include "core/map/sliding_window_map.hpp"
+
+#include <cmath>
+
+#include "core/map/voxel_dda.hpp"
+
+namespace skyray {
+namespace {
+
+bool finite3(double x, double y, double z) { return std::isfinite(x) && std::isfinite(y) && std::isfinite(z); }
+
+std::int16_t to_cm16(double v_m) {
+  // |v| <= max_range_m <= 300 m (checked in init), so the cast cannot overflow.
+  return static_cast<std::int16_t>(std::lround(v_m * 100.0));
+}
+
+/// Validated, renormalised rotation; false when the quaternion is unusable.
+bool usable_rotation(const Eigen::Quaterniond& q, double tol, Eigen::Matrix3d* r) {
+  const double n = q.norm();
+  if (!std::isfinite(n) || std::fabs(n - 1.0) > tol) return false;
+  *r = q.normalized().toRotationMatrix();
+  return true;
+}
+
+}  // namespace
+
+Status SlidingWindowMap::init(const MapParams& params, const MapStorageView& s) {
+  if (!(params.voxel_size_m >= 0.05 && params.voxel_size_m <= 2.0)) return Status::kInvalidArgument;
+  if (!(params.max_range_m > params.min_range_m && params.max_range_m <= 300.0 && params.min_range_m >= 0.0)) {
+    return Status::kInvalidArgument;
+  }
+  if (!(params.step_m > 0.0 && params.max_distance_m > 0.0 && params.azimuth_res_deg > 0.0)) {
+    return Status::kInvalidArgument;
+  }
+  if (s.group_table.size() < 2 * std::size_t{s.points_per_frame} || s.group_used.size() != s.points_per_frame) {
+    return Status::kInvalidArgument;
+  }
+  params_ = params;
+  inv_voxel_ = 1.0 / params.voxel_size_m;
+  Status st = grid_.init(s.slots, s.bricks, params.max_probe, params.max_load);
+  if (st != Status::kOk) return st;
+  st = ring_.init(s.frames, s.points, s.points_per_frame);
+  if (st != Status::kOk) return st;
+  st = group_.init(s.group_table, s.group_used);
+  if (st != Status::kOk) return st;
+  has_downsample_ = false;
+  if (params.downsample_m > 0.0) {
+    if (s.downsample_used.size() != s.points_per_frame) return Status::kInvalidArgument;
+    st = downsample_.init(s.downsample_table, s.downsample_used);
+    if (st != Status::kOk) return st;
+    has_downsample_ = true;
+  }
+  next_seq_ = 1;
+  stats_ = MapStats{};
+  return Status::kOk;
+}
+
+void SlidingWindowMap::clear() {
+  grid_.clear();
+  ring_.clear();
+}
+
+VoxelKey SlidingWindowMap::key_of(const Eigen::Vector3d& p) const {
+  return VoxelKey{voxel_index(p.x(), inv_voxel_), voxel_index(p.y(), inv_voxel_), voxel_index(p.z(), inv_voxel_)};
+}
+
+void SlidingWindowMap::offset_cm(const Eigen::Vector3d& p, const VoxelKey& k, std::int32_t out[3]) const {
+  const double v = params_.voxel_size_m;
+  out[0] = static_cast<std::int32_t>(std::lround((p.x() - k.x * v) * 100.0));
+  out[1] = static_cast<std::int32_t>(std::lround((p.y() - k.y * v) * 100.0));
+  out[2] = static_cast<std::int32_t>(std::lround((p.z() - k.z * v) * 100.0));
+}
+
+void SlidingWindowMap::group_frame(const FrameRecord& f, Span<const PackedPoint> pts) {
+  group_.reset();
+  for (const PackedPoint& pp : pts) {
+    const Eigen::Vector3d p = unpack(f, pp);
+    const VoxelKey k = key_of(p);
+    std::int32_t off[3];
+    offset_cm(p, k, off);
+    group_.add(pack_voxel_key(k), off);  // cannot fail: <= points_per_frame distinct keys
+  }
+}
+
+bool SlidingWindowMap::evict_oldest() {
+  if (ring_.size() == 0) return false;
+  const FrameRecord& f = ring_.frame(0);
+  group_frame(f, ring_.frame_points(0));
+  for (std::uint32_t i = 0; i < group_.size(); ++i) {
+    const ScratchEntry& e = group_.entry(i);
+    if (grid_.remove(unpack_voxel_key(e.key), e.count, e.sum_cm) != Status::kOk) ++stats_.inconsistencies;
+  }
+  ring_.pop_front();
+  return true;
+}
+
+InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
+  InsertReport rep;
+  rep.input_points = static_cast<std::uint32_t>(in.points.size());
+  Eigen::Matrix3d r;
+  const Eigen::Vector3d& t = in.t_map_lidar_m;
+  // A pose must be finite, its quaternion near unit, and its origin far enough
+  // inside the packable key range that no point of the frame can leave it.
+  const double key_limit_m = (kVoxelIndexLimit - 2) * params_.voxel_size_m - params_.max_range_m;
+  if (!finite3(t.x(), t.y(), t.z()) || !usable_rotation(in.q_map_lidar, params_.quat_norm_tolerance, &r) ||
+      t.cwiseAbs().maxCoeff() > key_limit_m) {
+    rep.status = Status::kInvalidArgument;
+    ++stats_.frames_rejected;
+    return rep;
+  }
+  if (ring_.size() > 0 && (t - ring_.frame(ring_.size() - 1).origin_m).norm() > params_.max_pose_jump_m) {
+    // Odometry relocalised or jumped: the old frames no longer line up with the new one.
+    while (evict_oldest()) ++rep.evicted_frames;
+    grid_.clear();  // already empty after the evictions; clears carve stamps as well
+    rep.window_reset = true;
+    ++stats_.window_resets;
+  }
+  if (ring_.full()) {
+    evict_oldest();
+    ++rep.evicted_frames;
+  }
+
+  const std::uint32_t seq = next_seq_++;
+  rep.seq = seq;
+  FrameRecord& rec = ring_.next_record();
+  rec.origin_m = t;
+  rec.seq = seq;
+  rec.point_count = 0;
+  PackedPoint* out = ring_.next_points();
+  const std::uint32_t cap = ring_.points_per_frame();
+  const double min_r2 = params_.min_range_m * params_.min_range_m;
+  const double max_r2 = params_.max_range_m * params_.max_range_m;
+  const double ground_z = -params_.lidar_height_m + params_.ground_band_m;
+  const double ds_inv = params_.downsample_m > 0.0 ? 1.0 / params_.downsample_m : 0.0;
+  group_.reset();
+  if (has_downsample_) downsample_.reset();
+
+  for (const LidarPoint& lp : in.points) {
+    const double x = lp.x_m, y = lp.y_m, z = lp.z_m;
+    if (!finite3(x, y, z)) { ++rep.nonfinite; continue; }
+    const double r2 = x * x + y * y + z * z;
+    if (r2 < min_r2 || r2 > max_r2) { ++rep.out_of_range; continue; }
+    if (x >= params_.ego_min_x_m && x <= params_.ego_max_x_m && y >= params_.ego_min_y_m &&
+        y <= params_.ego_max_y_m && z >= params_.ego_min_z_m && z <= params_.ego_max_z_m) {
+      ++rep.ego;
+      continue;
+    }
+    if (z < ground_z) { ++rep.ground; continue; }
+    const Eigen::Vector3d rel = r * Eigen::Vector3d(x, y, z);
+    const PackedPoint pp{to_cm16(rel.x()), to_cm16(rel.y()), to_cm16(rel.z())};
+    const Eigen::Vector3d p = unpack(rec, pp);  // the exact value evict will see
+    if (has_downsample_) {
+      const VoxelKey dk{voxel_index(p.x(), ds_inv), voxel_index(p.y(), ds_inv), voxel_index(p.z(), ds_inv)};
+      if (downsample_.test_and_set(pack_voxel_key(dk))) { ++rep.downsampled; continue; }
+    }
+    if (rec.point_count >= cap) { ++rep.truncated; continue; }
+    const VoxelKey k = key_of(p);
+    std::int32_t off[3];
+    offset_cm(p, k, off);
+    group_.add(pack_voxel_key(k), off);
+    out[rec.point_count++] = pp;
+  }
+
+  // One grid update per voxel of the frame.
+  for (std::uint32_t i = 0; i < group_.size(); ++i) {
+    ScratchEntry& e = group_.entry(i);
+    if (grid_.add(unpack_voxel_key(e.key), e.count, e.sum_cm, seq) != Status::kOk) {
+      e.flags |= 1u;
+      rep.refused_by_grid += e.count;
+    }
+  }
+  if (rep.refused_by_grid > 0) {
+    // Full policy: points the grid could not take are not kept either, so
+    // evict never removes what was never added.
+    std::uint32_t w = 0;
+    for (std::uint32_t i = 0; i < rec.point_count; ++i) {
+      const Eigen::Vector3d p = unpack(rec, out[i]);
+      const ScratchEntry* e = group_.find(pack_voxel_key(key_of(p)));
+      if (e != nullptr && (e->flags & 1u) == 0) out[w++] = out[i];
+    }
+    rec.point_count = w;
+  }
+  rep.stored_points = rec.point_count;
+  ring_.push_back();
+  ++stats_.frames_inserted;
+  if (rep.truncated > 0 || rep.refused_by_grid > 0) {
+    rep.status = Status::kCapacityExceeded;
+    ++stats_.frames_truncated;
+    stats_.points_truncated += rep.truncated;
+    stats_.points_refused += rep.refused_by_grid;
+  }
+  if (params_.carving) carve_frame(in, seq, &rep);
+  if (params_.carve_ego_volume) carve_ego_box(r, t, seq);
+  return rep;
+}
+
+std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen::Vector3d& u, double length_m,
+                                           std::uint32_t seq) {
+  const double v = params_.voxel_size_m;
+  const double brick_m = v * (1 << kBrickShift);
+  VoxelDda dda;
+  dda.init(o, u, 0.0, v);
+  std::uint64_t visits = 0;
+  // Bounded: each iteration advances at least one voxel or one whole brick.
+  const auto max_iter = static_cast<std::uint32_t>(3.0 * length_m / v) + 8u;
+  for (std::uint32_t it = 0; it < max_iter && dda.t_m < length_m; ++it) {
+    ++visits;
+    if (!grid_.brick_occupied(dda.key)) {
+      // Empty brick: jump to where the ray leaves it.
+      const Eigen::Vector3d lo((dda.key.x >> kBrickShift) * brick_m, (dda.key.y >> kBrickShift) * brick_m,
+                               (dda.key.z >> kBrickShift) * brick_m);
+      const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m);
+      const double t_exit = ray_box_exit_m(o, u, lo, hi);
+      if (!(t_exit < length_m)) break;
+      dda.init(o, u, t_exit + 1e-6, v);
+      continue;
+    }
+    if (!grid_.carve(dda.key, seq) && params_.unobserved_outcome) {
+      // An empty voxel seen free: tell the column below that its top is observed (b).
+      grid_.mark_above_free(VoxelKey{dda.key.x, dda.key.y, dda.key.z - 1}, seq);
+    }
+    dda.next();
+  }
+  return visits;
+}
+
+void SlidingWindowMap::carve_frame(const LidarFrameInput& in, std::uint32_t seq, InsertReport* rep) {
+  Eigen::Matrix3d r;
+  if (!usable_rotation(in.q_map_lidar, params_.quat_norm_tolerance, &r)) return;
+  const Eigen::Vector3d& t = in.t_map_lidar_m;
+  const std::uint32_t stride = params_.carve_beam_stride == 0 ? 1u : params_.carve_beam_stride;
+  std::uint32_t beams = 0;
+  std::uint64_t visits = 0;
+  for (std::size_t i = 0; i < in.points.size(); i += stride) {
+    const LidarPoint& lp = in.points[i];
+    const Eigen::Vector3d d(lp.x_m, lp.y_m, lp.z_m);
+    if (!finite3(d.x(), d.y(), d.z())) continue;
+    const double range = d.norm();
+    if (!(range > params_.min_range_m) || range > params_.max_range_m) continue;
+    const double len = std::fmin(range - params_.carve_margin_m, params_.carve_max_range_m);
+    if (len <= 0.0) continue;
+    visits += carve_beam(t, r * (d / range), len, seq);
+    ++beams;
+  }
+  for (std::size_t i = 0; i < in.no_return_dirs.size(); i += stride) {
+    const LidarPoint& lp = in.no_return_dirs[i];
+    const Eigen::Vector3d d(lp.x_m, lp.y_m, lp.z_m);
+    const double n = d.norm();
+    if (!std::isfinite(n) || n <= 0.0) continue;
+    visits += carve_beam(t, r * (d / n), params_.carve_max_range_m, seq);
+    ++beams;
+  }
+  if (rep != nullptr) {
+    rep->carved_beams += beams;
+    rep->carve_voxel_visits += visits;
+  }
+}
+
+void SlidingWindowMap::carve_ego_box(const Eigen::Matrix3d& r, const Eigen::Vector3d& t, std::uint32_t seq) {
+  // Voxels whose centre lies inside the oriented ego box (the vehicle's own
+  // volume) are free space at this pose: the car is physically there.
+  const Eigen::Vector3d lo_l(params_.ego_min_x_m, params_.ego_min_y_m, params_.ego_min_z_m);
+  const Eigen::Vector3d hi_l(params_.ego_max_x_m, params_.ego_max_y_m, params_.ego_max_z_m);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d corner((c & 1) ? hi_l.x() : lo_l.x(), (c & 2) ? hi_l.y() : lo_l.y(),
+                                 (c & 4) ? hi_l.z() : lo_l.z());
+    const Eigen::Vector3d m = r * corner + t;
+    lo = lo.cwiseMin(m);
+    hi = hi.cwiseMax(m);
+  }
+  const double v = params_.voxel_size_m;
+  const VoxelKey k0 = key_of(lo), k1 = key_of(hi);
+  for (std::int32_t z = k0.z; z <= k1.z; ++z) {
+    for (std::int32_t y = k0.y; y <= k1.y; ++y) {
+      for (std::int32_t x = k0.x; x <= k1.x; ++x) {
+        const VoxelKey k{x, y, z};
+        if (!grid_.brick_occupied(k)) continue;
+        const Eigen::Vector3d c_l = r.transpose() * (Eigen::Vector3d((x + 0.5) * v, (y + 0.5) * v, (z + 0.5) * v) - t);
+        if ((c_l.array() >= lo_l.array()).all() && (c_l.array() <= hi_l.array()).all()) grid_.carve(k, seq);
+      }
+    }
+  }
+}
+
+}  // namespace skyray

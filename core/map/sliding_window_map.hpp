@@ -1,0 +1,117 @@
+// SlidingWindowMap (paper section III, Alg. 1): the last N_sw LiDAR frames,
+// stored once in the odometry/map frame, and the static hash grid built from
+// them incrementally (insert newest, evict oldest; never rebuilt). Queries
+// transform the *rays* into the map frame instead of the points (eq. 1-2 are
+// applied to one antenna position and one direction per satellite).
+//
+// Insert pipeline per point (all tests in the LiDAR frame, before the pose):
+//   non-finite -> dropped; range outside [min_range, max_range] -> dropped;
+//   inside the ego-vehicle box -> dropped; ground (below road plane + band) ->
+//   dropped; optional per-frame voxel downsample; then stored (truncated at the
+//   slot capacity) and counted into the grid. Every drop has its own counter.
+//
+// Ground removal: a height band relative to the vehicle's road plane, which is
+// the LiDAR's x-y plane lowered by lidar_height_m. It assumes the LiDAR is
+// mounted level on the body (true for the roof mounts of the paper's and
+// UrbanNav's rigs); a local-normal test is not done, so kerbs lower than the
+// band vanish and a steep ramp ahead survives as "obstacle" (documented in
+// docs/map.md).
+#pragma once
+#include <cstdint>
+
+#include "core/common/span.hpp"
+#include "core/common/status.hpp"
+#include "core/map/frame_scratch.hpp"
+#include "core/map/lidar_frame.hpp"
+#include "core/map/map_params.hpp"
+#include "core/map/point_ring.hpp"
+#include "core/map/voxel_grid.hpp"
+
+namespace skyray {
+
+/// Caller-owned memory of a map (see StaticMapStorage for a fixed-size owner).
+struct MapStorageView {
+  Span<FrameRecord> frames;            ///< N_sw records
+  Span<PackedPoint> points;            ///< N_sw * points_per_frame
+  std::uint32_t points_per_frame = 0;
+  Span<VoxelSlot> slots;               ///< power of two
+  Span<std::uint32_t> bricks;          ///< kBrickCells
+  Span<ScratchEntry> group_table;      ///< power of two >= 2 * points_per_frame
+  Span<std::uint32_t> group_used;      ///< points_per_frame
+  Span<ScratchEntry> downsample_table; ///< like group_table; may be empty when downsample_m = 0
+  Span<std::uint32_t> downsample_used;
+};
+
+struct InsertReport {
+  Status status = Status::kOk;   ///< kOk; kCapacityExceeded = inserted but truncated/refused; else rejected
+  std::uint32_t seq = 0;         ///< sequence number given to the frame (0 if rejected)
+  std::uint32_t input_points = 0;
+  std::uint32_t stored_points = 0;
+  std::uint32_t nonfinite = 0;
+  std::uint32_t out_of_range = 0;
+  std::uint32_t ego = 0;
+  std::uint32_t ground = 0;
+  std::uint32_t downsampled = 0;
+  std::uint32_t truncated = 0;        ///< did not fit the frame slot
+  std::uint32_t refused_by_grid = 0;  ///< grid full policy
+  std::uint32_t evicted_frames = 0;
+  bool window_reset = false;          ///< pose jumped > max_pose_jump_m: window cleared first
+  std::uint32_t carved_beams = 0;
+  std::uint64_t carve_voxel_visits = 0;
+};
+
+struct MapStats {
+  std::uint64_t frames_inserted = 0;
+  std::uint64_t frames_rejected = 0;
+  std::uint64_t frames_truncated = 0;
+  std::uint64_t points_truncated = 0;
+  std::uint64_t points_refused = 0;
+  std::uint64_t window_resets = 0;
+  std::uint64_t inconsistencies = 0;  ///< evict found a voxel missing: must stay 0 (tested)
+};
+
+class SlidingWindowMap {
+ public:
+  Status init(const MapParams& params, const MapStorageView& storage);
+  void clear();
+
+  /// Inserts a frame (evicting the oldest when the window is full) and, when
+  /// params.carving is on, carves free space with its beams.
+  InsertReport insert_frame(const LidarFrameInput& frame);
+  /// Drops the oldest frame; false when empty.
+  bool evict_oldest();
+  /// Carves with the beams of a frame already inserted as sequence seq
+  /// (insert_frame calls it; public so a caller can carve a subset of frames).
+  void carve_frame(const LidarFrameInput& frame, std::uint32_t seq, InsertReport* report);
+
+  const VoxelGrid& grid() const { return grid_; }
+  const PointRing& ring() const { return ring_; }
+  const MapParams& params() const { return params_; }
+  const MapStats& stats() const { return stats_; }
+  double voxel_size_m() const { return params_.voxel_size_m; }
+  /// Map-frame position of a stored point of frame record f.
+  static Eigen::Vector3d unpack(const FrameRecord& f, const PackedPoint& p) {
+    return f.origin_m + 0.01 * Eigen::Vector3d(p.x_cm, p.y_cm, p.z_cm);
+  }
+
+ private:
+  /// Groups the stored points of one frame by voxel into group_.
+  void group_frame(const FrameRecord& f, Span<const PackedPoint> pts);
+  VoxelKey key_of(const Eigen::Vector3d& p_m) const;
+  void offset_cm(const Eigen::Vector3d& p_m, const VoxelKey& k, std::int32_t out[3]) const;
+  void carve_ego_box(const Eigen::Matrix3d& r_map_lidar, const Eigen::Vector3d& t_m, std::uint32_t seq);
+  std::uint64_t carve_beam(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double length_m,
+                           std::uint32_t seq);
+
+  MapParams params_;
+  double inv_voxel_ = 2.0;
+  VoxelGrid grid_;
+  PointRing ring_;
+  FrameScratch group_;
+  FrameScratch downsample_;
+  bool has_downsample_ = false;
+  std::uint32_t next_seq_ = 1;
+  MapStats stats_;
+};
+
+}  // namespace skyray

@@ -1,0 +1,71 @@
+// Amanatides & Woo (1987) voxel traversal: visits every voxel a ray passes,
+// in order, with O(1) work per voxel and no recursion. Shared by the exact
+// march (Alg. 2 variant) and free-space carving.
+#pragma once
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+
+#include "core/map/voxel_key.hpp"
+
+namespace skyray {
+
+struct VoxelDda {
+  VoxelKey key;              ///< current voxel
+  double t_m = 0.0;          ///< distance along the ray where the current voxel was entered [m]
+  double t_max[3] = {0, 0, 0};
+  double t_delta[3] = {0, 0, 0};
+  int step[3] = {0, 0, 0};
+
+  /// Starts at distance t0_m along origin + t * dir (dir unit, finite).
+  void init(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t0_m, double voxel_m) {
+    const double inv = 1.0 / voxel_m;
+    const Eigen::Vector3d p = origin + t0_m * dir;
+    std::int32_t* kk[3] = {&key.x, &key.y, &key.z};
+    t_m = t0_m;
+    for (int a = 0; a < 3; ++a) {
+      *kk[a] = voxel_index(p[a], inv);
+      const double d = dir[a];
+      if (d > 0.0) {
+        step[a] = 1;
+        t_max[a] = t0_m + ((*kk[a] + 1) * voxel_m - p[a]) / d;
+        t_delta[a] = voxel_m / d;
+      } else if (d < 0.0) {
+        step[a] = -1;
+        t_max[a] = t0_m + (*kk[a] * voxel_m - p[a]) / d;
+        t_delta[a] = -voxel_m / d;
+      } else {
+        step[a] = 0;
+        t_max[a] = std::numeric_limits<double>::infinity();
+        t_delta[a] = std::numeric_limits<double>::infinity();
+      }
+    }
+  }
+
+  void next() {
+    int a = 0;
+    if (t_max[1] < t_max[a]) a = 1;
+    if (t_max[2] < t_max[a]) a = 2;
+    t_m = t_max[a];
+    t_max[a] += t_delta[a];
+    if (a == 0) key.x += step[0];
+    else if (a == 1) key.y += step[1];
+    else key.z += step[2];
+  }
+};
+
+/// Distance along the ray at which it leaves the axis-aligned box [lo, hi) (slab method).
+inline double ray_box_exit_m(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, const Eigen::Vector3d& lo,
+                             const Eigen::Vector3d& hi) {
+  double t_exit = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (dir[a] > 0.0) {
+      t_exit = std::fmin(t_exit, (hi[a] - origin[a]) / dir[a]);
+    } else if (dir[a] < 0.0) {
+      t_exit = std::fmin(t_exit, (lo[a] - origin[a]) / dir[a]);
+    }
+  }
+  return t_exit;
+}
+
+}  // namespace skyray

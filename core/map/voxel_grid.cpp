@@ -1,0 +1,141 @@
+#include "core/map/voxel_grid.hpp"
+
+namespace skyray {
+
+Status VoxelGrid::init(Span<VoxelSlot> slots, Span<std::uint32_t> bricks, std::uint32_t max_probe,
+                       double max_load) {
+  const std::size_t n = slots.size();
+  if (n < 64 || (n & (n - 1)) != 0 || n > (std::size_t{1} << 31)) return Status::kInvalidArgument;
+  if (bricks.size() != kBrickCells || max_probe == 0 || !(max_load > 0.0 && max_load <= 1.0)) {
+    return Status::kInvalidArgument;
+  }
+  slots_ = slots;
+  bricks_ = bricks;
+  mask_ = static_cast<std::uint32_t>(n - 1);
+  max_probe_ = max_probe < mask_ ? max_probe : mask_;
+  max_voxels_ = static_cast<std::uint32_t>(max_load * static_cast<double>(n));
+  clear();
+  return Status::kOk;
+}
+
+void VoxelGrid::clear() {
+  for (VoxelSlot& s : slots_) s = VoxelSlot{};
+  for (std::uint32_t& b : bricks_) b = 0;
+  for (std::uint32_t& h : height_count_) h = 0;
+  top_level_ = -1;
+  stats_ = VoxelGridStats{};
+}
+
+std::int64_t VoxelGrid::find_index(std::uint64_t w) const {
+  std::uint32_t i = home(w);
+  for (std::uint32_t d = 0; d <= max_probe_; ++d, i = (i + 1) & mask_) {
+    const std::uint64_t k = slots_[i].key;
+    if (k == w) return i;
+    if (k == kEmptyVoxelWord) return -1;
+  }
+  return -1;
+}
+
+const VoxelSlot* VoxelGrid::find(const VoxelKey& k) const {
+  const std::int64_t i = find_index(pack_voxel_key(k));
+  return i < 0 ? nullptr : &slots_[static_cast<std::size_t>(i)];
+}
+
+Status VoxelGrid::add(const VoxelKey& k, std::uint32_t n, const std::int32_t s_cm[3], std::uint32_t seq) {
+  if (n == 0) return Status::kOk;
+  if (!voxel_key_in_range(k)) return Status::kInvalidArgument;
+  const std::uint64_t w = pack_voxel_key(k);
+  std::uint32_t i = home(w);
+  for (std::uint32_t d = 0; d <= max_probe_; ++d, i = (i + 1) & mask_) {
+    VoxelSlot& s = slots_[i];
+    if (s.key == w) {
+      s.count += n;
+      s.hit_seq = seq;
+      s.free_seq = 0;
+      for (int a = 0; a < 3; ++a) s.sum_cm[a] += s_cm[a];
+      return Status::kOk;
+    }
+    if (s.key == kEmptyVoxelWord) {
+      if (stats_.occupied_voxels >= max_voxels_) break;
+      s.key = w;
+      s.count = n;
+      s.hit_seq = seq;
+      s.free_seq = 0;
+      s.above_free_seq = 0;
+      for (int a = 0; a < 3; ++a) s.sum_cm[a] = s_cm[a];
+      ++stats_.occupied_voxels;
+      if (d > stats_.longest_probe) stats_.longest_probe = d;
+      ++bricks_[brick_index(k)];
+      const std::int32_t l = height_level(k.z);
+      ++height_count_[l];
+      if (l > top_level_) top_level_ = l;
+      return Status::kOk;
+    }
+  }
+  stats_.refused_points += n;
+  return Status::kCapacityExceeded;
+}
+
+void VoxelGrid::erase_at(std::uint32_t i) {
+  // Backward-shift deletion for linear probing (Knuth 6.4 algorithm R).
+  std::uint32_t hole = i;
+  std::uint32_t j = i;
+  for (std::uint32_t guard = 0; guard <= mask_; ++guard) {
+    j = (j + 1) & mask_;
+    if (slots_[j].key == kEmptyVoxelWord) break;
+    const std::uint32_t h = home(slots_[j].key);
+    // Move j into the hole unless its home lies cyclically in (hole, j].
+    const std::uint32_t dist_home = (j - h) & mask_;
+    const std::uint32_t dist_hole = (j - hole) & mask_;
+    if (dist_home >= dist_hole) {
+      slots_[hole] = slots_[j];
+      hole = j;
+    }
+  }
+  slots_[hole] = VoxelSlot{};
+}
+
+Status VoxelGrid::remove(const VoxelKey& k, std::uint32_t n, const std::int32_t s_cm[3]) {
+  if (n == 0) return Status::kOk;
+  const std::int64_t found = find_index(pack_voxel_key(k));
+  if (found < 0) return Status::kNotFound;
+  const auto i = static_cast<std::uint32_t>(found);
+  VoxelSlot& s = slots_[i];
+  if (s.count < n) return Status::kInvalidArgument;
+  s.count -= n;
+  for (int a = 0; a < 3; ++a) s.sum_cm[a] -= s_cm[a];
+  if (s.count != 0) return Status::kOk;
+  --stats_.occupied_voxels;
+  --bricks_[brick_index(k)];
+  const std::int32_t l = height_level(k.z);
+  --height_count_[l];
+  while (top_level_ >= 0 && height_count_[top_level_] == 0) --top_level_;
+  erase_at(i);
+  return Status::kOk;
+}
+
+bool VoxelGrid::carve(const VoxelKey& k, std::uint32_t seq) {
+  if (!brick_occupied(k)) return false;
+  const std::int64_t i = find_index(pack_voxel_key(k));
+  if (i < 0) return false;
+  VoxelSlot& s = slots_[static_cast<std::size_t>(i)];
+  if (s.hit_seq != seq && seq > s.free_seq) s.free_seq = seq;
+  return true;
+}
+
+void VoxelGrid::mark_above_free(const VoxelKey& k, std::uint32_t seq) {
+  if (!brick_occupied(k)) return;
+  const std::int64_t i = find_index(pack_voxel_key(k));
+  if (i < 0) return;
+  VoxelSlot& s = slots_[static_cast<std::size_t>(i)];
+  if (seq > s.above_free_seq) s.above_free_seq = seq;
+}
+
+std::int32_t VoxelGrid::top_z_index() const {
+  if (top_level_ < 0) return INT32_MIN / 2;
+  // A clamped top level means "at least this high": report the real maximum possible.
+  if (top_level_ == kHeightLevels - 1) return kVoxelIndexLimit;
+  return top_level_ - kHeightLevels / 2;
+}
+
+}  // namespace skyray

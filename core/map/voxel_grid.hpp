@@ -1,0 +1,112 @@
+// Static spatial hash grid: a fixed-size open-addressing table of voxels with
+// per-voxel point counts and exact integer centroid sums, plus a torus of
+// "bricks" (8x8x8 voxels) counting occupied voxels so a ray can skip empty
+// space without touching the table. Updated in O(points) on insert/evict,
+// never rebuilt. Storage is owned by the caller (ETL vector_ext / libswiftnav
+// fifo style); the grid never allocates.
+//
+// Full policy: a new voxel is refused (and counted) when the table is above
+// max_load or no free slot lies within max_probe of its home slot. Lookups
+// probe at most max_probe + 1 slots. Deletion is backward-shift (no
+// tombstones), which only moves entries closer to home, so the probe bound
+// keeps holding.
+#pragma once
+#include <cstdint>
+
+#include "core/common/span.hpp"
+#include "core/common/status.hpp"
+#include "core/map/voxel_key.hpp"
+
+namespace skyray {
+
+/// One table slot, 40 bytes.
+struct VoxelSlot {
+  std::uint64_t key = kEmptyVoxelWord;  ///< pack_voxel_key(), kEmptyVoxelWord = free slot
+  std::uint32_t count = 0;              ///< points of the window inside this voxel
+  std::uint32_t hit_seq = 0;            ///< sequence number of the newest frame that hit it
+  /// Frame whose beam crossed the voxel after its last hit (carving); 0 = not
+  /// carved. A new hit resets it: the newest evidence wins.
+  std::uint32_t free_seq = 0;
+  /// Newest frame whose beam crossed the (empty) voxel directly above; 0 = never
+  /// (beyond-paper (b): "is the space above this column observed?").
+  std::uint32_t above_free_seq = 0;
+  std::int32_t sum_cm[3] = {0, 0, 0};   ///< sum of point offsets from the voxel's min corner [cm]
+};
+static_assert(sizeof(VoxelSlot) == 40, "slot layout");
+
+/// Brick torus: 128 x 128 x 32 bricks of 8^3 voxels (512 m x 512 m x 128 m at 0.5 m).
+/// Aliasing bricks share a counter, which only makes skipping less frequent, never wrong.
+constexpr int kBrickShift = 3;
+constexpr std::uint32_t kBrickDimX = 128, kBrickDimY = 128, kBrickDimZ = 32;
+constexpr std::uint32_t kBrickCells = kBrickDimX * kBrickDimY * kBrickDimZ;
+/// Height histogram of occupied voxels (for "stop above the map's top"), clamped.
+constexpr std::int32_t kHeightLevels = 4096;
+
+struct VoxelGridStats {
+  std::uint32_t occupied_voxels = 0;
+  std::uint64_t refused_points = 0;   ///< points whose voxel could not be created (full policy)
+  std::uint32_t longest_probe = 0;    ///< worst home distance seen on insert [slots]
+};
+
+class VoxelGrid {
+ public:
+  /// slots.size() must be a power of two >= 64; bricks.size() == kBrickCells.
+  Status init(Span<VoxelSlot> slots, Span<std::uint32_t> bricks, std::uint32_t max_probe, double max_load);
+  void clear();
+
+  /// Adds n points with offset sum s_cm to voxel k, stamping hit_seq. Returns
+  /// kCapacityExceeded (nothing changed) under the full policy.
+  Status add(const VoxelKey& k, std::uint32_t n, const std::int32_t s_cm[3], std::uint32_t seq);
+  /// Removes what add() put there. kNotFound / kInvalidArgument mean an inconsistency.
+  Status remove(const VoxelKey& k, std::uint32_t n, const std::int32_t s_cm[3]);
+  /// Marks an existing voxel observed-free by frame seq (no-op when absent or
+  /// when frame seq itself hit it). Returns true when the voxel exists.
+  bool carve(const VoxelKey& k, std::uint32_t seq);
+  /// Records that frame seq saw the voxel above k free (no-op when k is absent).
+  void mark_above_free(const VoxelKey& k, std::uint32_t seq);
+
+  const VoxelSlot* find(const VoxelKey& k) const;
+  /// Count as the queries see it: 0 when carved after its last hit (beyond-paper (a)).
+  std::uint32_t effective_count(const VoxelKey& k) const {
+    if (!brick_occupied(k)) return 0;
+    const VoxelSlot* s = find(k);
+    return s == nullptr ? 0u : effective_count(*s);
+  }
+  static std::uint32_t effective_count(const VoxelSlot& s) { return s.free_seq != 0 ? 0u : s.count; }
+  /// True when the brick (torus cell) of k holds at least one occupied voxel.
+  bool brick_occupied(const VoxelKey& k) const { return bricks_[brick_index(k)] != 0; }
+  /// Highest occupied voxel z index (clamped to the histogram; conservative). Empty map: INT32_MIN/2.
+  std::int32_t top_z_index() const;
+
+  const VoxelGridStats& stats() const { return stats_; }
+  std::uint32_t capacity() const { return static_cast<std::uint32_t>(slots_.size()); }
+  Span<const VoxelSlot> slots() const { return Span<const VoxelSlot>(slots_.data(), slots_.size()); }
+  void count_refused(std::uint64_t n) { stats_.refused_points += n; }
+
+  static std::uint32_t brick_index(const VoxelKey& k) {
+    const auto bx = static_cast<std::uint32_t>(k.x >> kBrickShift) & (kBrickDimX - 1);
+    const auto by = static_cast<std::uint32_t>(k.y >> kBrickShift) & (kBrickDimY - 1);
+    const auto bz = static_cast<std::uint32_t>(k.z >> kBrickShift) & (kBrickDimZ - 1);
+    return bx + kBrickDimX * (by + kBrickDimY * bz);
+  }
+
+ private:
+  std::uint32_t home(std::uint64_t w) const { return static_cast<std::uint32_t>(hash_voxel_word(w)) & mask_; }
+  std::int64_t find_index(std::uint64_t w) const;
+  void erase_at(std::uint32_t i);
+  static std::int32_t height_level(std::int32_t z) {
+    const std::int32_t l = z + kHeightLevels / 2;
+    return l < 0 ? 0 : (l >= kHeightLevels ? kHeightLevels - 1 : l);
+  }
+
+  Span<VoxelSlot> slots_;
+  Span<std::uint32_t> bricks_;
+  std::uint32_t mask_ = 0;
+  std::uint32_t max_probe_ = 0;
+  std::uint32_t max_voxels_ = 0;
+  std::uint32_t height_count_[kHeightLevels] = {};
+  std::int32_t top_level_ = -1;
+  VoxelGridStats stats_;
+};
+
+}  // namespace skyray
