@@ -66,7 +66,7 @@ struct MapParams {
   bool carve_ego_volume = true;     ///< the vehicle's own box (at each pose) is free space
   // --- beyond the paper (b): unobserved space ---------------------------------
   bool unobserved_outcome = true;   ///< report "likely blocked" above occupied, never-observed columns
-  std::uint32_t unobserved_column_depth = 2;  ///< occupied voxel within this many voxels below [-]
+  std::uint32_t unobserved_column_depth = 8;  ///< look this many voxels down for the column top [-]
 
   /// The paper's method literally: every improvement off.
   static MapParams paper() {

@@ -61,6 +61,7 @@ MarchResult RayMarcher::march_fixed(const Eigen::Vector3d& o, const Eigen::Vecto
   const bool climbing = u.z() >= 0.0;
   const auto n_steps = static_cast<std::uint32_t>(std::floor((prm.max_distance_m - start_m) / step)) + 1u;
   const double brick_m = v * (1 << kBrickShift);
+  const bool unobs = prm.unobserved_outcome && climbing;
   r.distance_m = prm.max_distance_m;
   std::uint32_t k = 0;
   for (; k < n_steps; ++k) {
@@ -77,7 +78,9 @@ MarchResult RayMarcher::march_fixed(const Eigen::Vector3d& o, const Eigen::Vecto
     const bool one_brick = (b.x >> kBrickShift) == ((b.x + 1) >> kBrickShift) &&
                            (b.y >> kBrickShift) == ((b.y + 1) >> kBrickShift) &&
                            (b.z >> kBrickShift) == ((b.z + 1) >> kBrickShift);
-    if (one_brick && !g.brick_occupied(b)) {
+    // With (b) on, a climbing ray over an occupied brick must look down into it.
+    const bool look_down = unobs && g.brick_occupied(VoxelKey{b.x, b.y, b.z - (1 << kBrickShift)});
+    if (one_brick && !g.brick_occupied(b) && !look_down) {
       if (k < profile.size()) profile[k] = 0;
       // Skip every step whose block stays in this empty brick: block base in
       // [B0, B0+6] per axis <=> p in [(B0+0.5) v, (B0+7.5) v).
@@ -160,7 +163,9 @@ MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3
       break;
     }
     ++r.steps;
-    if (!g.brick_occupied(dda.key)) {
+    const bool look_down = prm.unobserved_outcome && climbing &&
+                           g.brick_occupied(VoxelKey{dda.key.x, dda.key.y, dda.key.z - (1 << kBrickShift)});
+    if (!g.brick_occupied(dda.key) && !look_down) {
       const Eigen::Vector3d lo((dda.key.x >> kBrickShift) * brick_m, (dda.key.y >> kBrickShift) * brick_m,
                                (dda.key.z >> kBrickShift) * brick_m);
       const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m);
@@ -169,7 +174,7 @@ MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3
       dda.init(o, u, t_exit + 1e-6, v);
       continue;
     }
-    const VoxelSlot* s = g.find(dda.key);
+    const VoxelSlot* s = g.brick_occupied(dda.key) ? g.find(dda.key) : nullptr;
     const std::uint32_t c = s == nullptr ? 0u : VoxelGrid::effective_count(*s);
     if (written < profile.size()) profile[written++] = static_cast<std::uint16_t>(c > 65535u ? 65535u : c);
     if (c > prm.dda_count_threshold) {

@@ -1,0 +1,130 @@
+// Done-when 6: zero heap allocations after init in insert, evict, carve,
+// march and sweep. This binary replaces malloc/calloc/realloc/free (glibc's
+// __libc_* underneath) and every operator new, and counts calls while armed.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "tests/unit/map/map_fixture.hpp"
+
+extern "C" void* __libc_malloc(std::size_t);
+extern "C" void* __libc_calloc(std::size_t, std::size_t);
+extern "C" void* __libc_realloc(void*, std::size_t);
+extern "C" void __libc_free(void*);
+
+namespace {
+std::atomic<bool> g_armed{false};
+std::atomic<long> g_allocs{0};
+void note() {
+  if (g_armed.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+extern "C" void* malloc(std::size_t n) {
+  note();
+  return __libc_malloc(n);
+}
+extern "C" void* calloc(std::size_t a, std::size_t b) {
+  note();
+  return __libc_calloc(a, b);
+}
+extern "C" void* realloc(void* p, std::size_t n) {
+  note();
+  return __libc_realloc(p, n);
+}
+extern "C" void free(void* p) { __libc_free(p); }
+
+void* operator new(std::size_t n) {
+  note();
+  void* p = __libc_malloc(n == 0 ? 1 : n);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  note();
+  return __libc_malloc(n == 0 ? 1 : n);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return operator new(n, std::nothrow); }
+void operator delete(void* p) noexcept { __libc_free(p); }
+void operator delete[](void* p) noexcept { __libc_free(p); }
+void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
+
+namespace skyray::test {
+namespace {
+
+struct Armed {
+  Armed() {
+    g_allocs = 0;
+    g_armed = true;
+  }
+  ~Armed() { g_armed = false; }
+};
+
+TEST(MapNoAlloc, HookCountsAllocations) {
+  // The hook itself must see an allocation, or the zero below proves nothing.
+  long seen = 0;
+  {
+    Armed a;
+    auto* p = new int(3);
+    delete p;
+    void* q = std::malloc(16);
+    std::free(q);
+    seen = g_allocs;
+  }
+  EXPECT_EQ(seen, 2);
+}
+
+TEST(MapNoAlloc, InsertEvictCarveMarchSweepDoNotAllocate) {
+  MapParams prm;  // skyray mode: carving, unobserved, facing all on
+  prm.reflector_rule = ReflectorRule::kSpecular;
+  prm.downsample_m = 0.1;
+  MapFixture<4, 70000, (1u << 17), true> fx(prm);
+  ASSERT_EQ(fx.status, Status::kOk);
+  const Scene scene = street_canyon(7, 8.0, 160.0, 8.0, 30.0);
+  BeamPattern bp;
+  bp.az_step_deg = 0.4;
+  // Frames prepared (and allocated) before arming.
+  std::vector<ScanFrame> frames;
+  for (int i = 0; i < 8; ++i) frames.push_back(scan(scene, Eigen::Vector3d(0, -20.0 + 2.0 * i, 1.9), deg(90), bp));
+  const Eigen::Vector3d antenna(0, -6, 1.9);
+  std::uint16_t profile[600];
+  ReflectorCandidate cands[64];
+  long after_insert = -1, after_march = -1;
+  std::uint32_t nlos = 0, found = 0;
+  {
+    Armed a;
+    for (const ScanFrame& f : frames) {
+      const InsertReport r = fx.map.insert_frame(f.input());  // evicts from the 5th frame on
+      EXPECT_NE(r.status, Status::kInvalidArgument);
+    }
+    fx.map.evict_oldest();
+    fx.map.carve_frame(frames[0].input(), 99, nullptr);
+    after_insert = g_allocs;
+    RayMarcher m(fx.map);
+    for (double az = 0; az < 360; az += 10) {
+      for (double el : {10.0, 30.0, 60.0}) {
+        const MarchResult r = m.march(antenna, enu_dir(deg(az), deg(el)), Span<std::uint16_t>(profile, 600));
+        if (r.outcome != RayOutcome::kLos) ++nlos;
+      }
+    }
+    after_march = g_allocs;
+    for (double az = 0; az < 360; az += 45) {
+      const ReflectorResult rr = search_reflector(m, fx.map, antenna, Eigen::Matrix3d::Identity(), deg(az), deg(15),
+                                                  Span<ReflectorCandidate>(cands, 64));
+      if (rr.found) ++found;
+    }
+  }
+  EXPECT_EQ(after_insert, 0);
+  EXPECT_EQ(after_march, 0);
+  EXPECT_EQ(g_allocs.load(), 0);
+  // The work was real: the canyon blocks rays and offers reflectors.
+  EXPECT_GT(nlos, 10u);
+  EXPECT_GT(found, 0u);
+}
+
+}  // namespace
+}  // namespace skyray::test
