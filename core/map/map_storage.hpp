@@ -15,7 +15,8 @@ constexpr std::uint32_t next_pow2(std::uint32_t x) {
   return p;
 }
 
-template <std::uint32_t kFrames, std::uint32_t kPointsPerFrame, std::uint32_t kGridSlots, bool kDownsample = false>
+template <std::uint32_t kFrames, std::uint32_t kPointsPerFrame, std::uint32_t kGridSlots, bool kDownsample = false,
+          std::uint32_t kBrickSlots = (kGridSlots / 8 < 64 ? 64 : kGridSlots / 8)>
 struct StaticMapStorage {
   static_assert(kFrames > 0 && kPointsPerFrame > 0, "capacities must be positive");
   static_assert((kGridSlots & (kGridSlots - 1)) == 0 && kGridSlots >= 64, "grid slots: power of two >= 64");
@@ -27,6 +28,7 @@ struct StaticMapStorage {
   std::array<PackedPoint, std::size_t{kFrames} * kPointsPerFrame> points;
   std::array<VoxelSlot, kGridSlots> slots;
   std::array<std::uint32_t, kBrickCells> bricks;
+  std::array<BrickSlot, kBrickSlots> brick_slots;
   std::array<ScratchEntry, kScratch> group_table;
   std::array<std::uint32_t, kPointsPerFrame> group_used;
   std::array<ScratchEntry, kDsScratch> ds_table;
@@ -39,6 +41,7 @@ struct StaticMapStorage {
     v.points_per_frame = kPointsPerFrame;
     v.slots = Span<VoxelSlot>(slots.data(), slots.size());
     v.bricks = Span<std::uint32_t>(bricks.data(), bricks.size());
+    v.brick_slots = Span<BrickSlot>(brick_slots.data(), brick_slots.size());
     v.group_table = Span<ScratchEntry>(group_table.data(), group_table.size());
     v.group_used = Span<std::uint32_t>(group_used.data(), group_used.size());
     if (kDownsample) {

@@ -13,7 +13,7 @@ bool finite_vec(const Eigen::Vector3d& v) { return std::isfinite(v.x()) && std::
 
 MarchResult RayMarcher::march(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
                               Span<std::uint16_t> profile) const {
-  const MapParams& p = map_->params();
+  const MapParams& p = params_;
   return march_from(origin, dir, p.start_offset_m, p.march_mode, profile);
 }
 
@@ -34,10 +34,10 @@ MarchResult RayMarcher::march_from(const Eigen::Vector3d& origin, const Eigen::V
 bool RayMarcher::unobserved_above_column(const VoxelKey& k) const {
   const VoxelGrid& g = map_->grid();
   const std::uint32_t oldest = map_->ring().size() > 0 ? map_->ring().frame(0).seq : 0u;
-  const std::uint32_t depth = map_->params().unobserved_column_depth;
+  const std::uint32_t depth = params_.unobserved_column_depth;
   for (std::uint32_t d = 1; d <= depth; ++d) {
     const VoxelKey below{k.x, k.y, k.z - static_cast<std::int32_t>(d)};
-    if (!g.brick_occupied(below)) continue;
+    if (!g.voxel_occupied(below)) continue;
     const VoxelSlot* s = g.find(below);
     if (s == nullptr || VoxelGrid::effective_count(*s) == 0) continue;
     // The top of this occupied column: observed if some beam of the window
@@ -50,7 +50,7 @@ bool RayMarcher::unobserved_above_column(const VoxelKey& k) const {
 MarchResult RayMarcher::march_fixed(const Eigen::Vector3d& o, const Eigen::Vector3d& u, double start_m,
                                     Span<std::uint16_t> profile) const {
   MarchResult r;
-  const MapParams& prm = map_->params();
+  const MapParams& prm = params_;
   const VoxelGrid& g = map_->grid();
   const double v = prm.voxel_size_m;
   const double inv = 1.0 / v;
@@ -100,9 +100,15 @@ MarchResult RayMarcher::march_fixed(const Eigen::Vector3d& o, const Eigen::Vecto
     const VoxelSlot* hit[8] = {};
     VoxelKey hk[8];
     int nh = 0;
+    // One brick lookup serves the whole block in the common case.
+    const BrickSlot* brick = one_brick ? g.find_brick(b) : nullptr;
+    if (one_brick && brick == nullptr && !look_down) {  // torus alias: really empty
+      if (k < profile.size()) profile[k] = 0;
+      continue;
+    }
     for (int c = 0; c < 8; ++c) {
       const VoxelKey q{b.x + (c & 1), b.y + ((c >> 1) & 1), b.z + ((c >> 2) & 1)};
-      if (!g.brick_occupied(q)) continue;
+      if (one_brick ? (brick == nullptr || !brick_has(*brick, q)) : !g.voxel_occupied(q)) continue;
       const VoxelSlot* s = g.find(q);
       if (s == nullptr) continue;
       const std::uint32_t ec = VoxelGrid::effective_count(*s);
@@ -128,7 +134,7 @@ MarchResult RayMarcher::march_fixed(const Eigen::Vector3d& o, const Eigen::Vecto
     }
     if (prm.unobserved_outcome && climbing) {
       const VoxelKey here{voxel_index(pt.x(), inv), voxel_index(pt.y(), inv), voxel_index(pt.z(), inv)};
-      if (g.effective_count(here) == 0 && unobserved_above_column(here)) {
+      if ((!g.voxel_occupied(here) || g.effective_count(here) == 0) && unobserved_above_column(here)) {
         r.outcome = RayOutcome::kLikelyBlocked;
         r.distance_m = d;
         r.blocking_point_m = pt;
@@ -145,7 +151,7 @@ MarchResult RayMarcher::march_fixed(const Eigen::Vector3d& o, const Eigen::Vecto
 MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3d& u, double start_m,
                                   Span<std::uint16_t> profile) const {
   MarchResult r;
-  const MapParams& prm = map_->params();
+  const MapParams& prm = params_;
   const VoxelGrid& g = map_->grid();
   const double v = prm.voxel_size_m;
   const double brick_m = v * (1 << kBrickShift);
@@ -174,7 +180,7 @@ MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3
       dda.init(o, u, t_exit + 1e-6, v);
       continue;
     }
-    const VoxelSlot* s = g.brick_occupied(dda.key) ? g.find(dda.key) : nullptr;
+    const VoxelSlot* s = g.voxel_occupied(dda.key) ? g.find(dda.key) : nullptr;
     const std::uint32_t c = s == nullptr ? 0u : VoxelGrid::effective_count(*s);
     if (written < profile.size()) profile[written++] = static_cast<std::uint16_t>(c > 65535u ? 65535u : c);
     if (c > prm.dda_count_threshold) {

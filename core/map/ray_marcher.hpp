@@ -39,7 +39,14 @@ struct MarchResult {
 
 class RayMarcher {
  public:
-  explicit RayMarcher(const SlidingWindowMap& map) : map_(&map) {}
+  /// Uses the map's parameters; the second form overrides the query-side ones
+  /// (march mode, step, thresholds, sweep rules) for the same map.
+  explicit RayMarcher(const SlidingWindowMap& map) : map_(&map), params_(map.params()) {}
+  RayMarcher(const SlidingWindowMap& map, const MapParams& query_params) : map_(&map), params_(query_params) {
+    params_.voxel_size_m = map.params().voxel_size_m;  // geometry always follows the map
+  }
+  const MapParams& params() const { return params_; }
+  const SlidingWindowMap& map() const { return *map_; }
   /// Marches from origin (map frame) along dir (map frame; renormalised when
   /// |dir| is within 1e-3 of 1, else kInvalidArgument). If profile is not
   /// empty, N_k of step k is written to profile[k] (saturated at 65535) for
@@ -59,6 +66,7 @@ class RayMarcher {
   /// top was never observed free in the window.
   bool unobserved_above_column(const VoxelKey& k) const;
   const SlidingWindowMap* map_;
+  MapParams params_;
 };
 
 }  // namespace skyray

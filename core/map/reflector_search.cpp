@@ -21,7 +21,7 @@ ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowM
                                  const Eigen::Vector3d& antenna, const Eigen::Matrix3d& r_map_enu,
                                  double sat_az_rad, double sat_el_rad, Span<ReflectorCandidate> out) {
   ReflectorResult res;
-  const MapParams& prm = map.params();
+  const MapParams& prm = marcher.params();
   if (!antenna.allFinite() || !r_map_enu.allFinite() || !std::isfinite(sat_az_rad) || !std::isfinite(sat_el_rad) ||
       std::fabs(sat_el_rad) > 0.5 * kPi) {
     res.status = Status::kInvalidArgument;

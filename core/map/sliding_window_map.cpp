@@ -37,7 +37,7 @@ Status SlidingWindowMap::init(const MapParams& params, const MapStorageView& s) 
   }
   params_ = params;
   inv_voxel_ = 1.0 / params.voxel_size_m;
-  Status st = grid_.init(s.slots, s.bricks, params.max_probe, params.max_load);
+  Status st = grid_.init(s.slots, s.bricks, s.brick_slots, params.max_probe, params.max_load);
   if (st != Status::kOk) return st;
   st = ring_.init(s.frames, s.points, s.points_per_frame);
   if (st != Status::kOk) return st;

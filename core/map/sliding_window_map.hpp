@@ -36,6 +36,7 @@ struct MapStorageView {
   std::uint32_t points_per_frame = 0;
   Span<VoxelSlot> slots;               ///< power of two
   Span<std::uint32_t> bricks;          ///< kBrickCells
+  Span<BrickSlot> brick_slots;         ///< power of two (occupied bricks, ~ voxels / 20 in streets)
   Span<ScratchEntry> group_table;      ///< power of two >= 2 * points_per_frame
   Span<std::uint32_t> group_used;      ///< points_per_frame
   Span<ScratchEntry> downsample_table; ///< like group_table; may be empty when downsample_m = 0

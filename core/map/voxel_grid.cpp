@@ -2,15 +2,22 @@
 
 namespace skyray {
 
-Status VoxelGrid::init(Span<VoxelSlot> slots, Span<std::uint32_t> bricks, std::uint32_t max_probe,
-                       double max_load) {
+namespace {
+bool pow2_at_least_64(std::size_t n) { return n >= 64 && (n & (n - 1)) == 0 && n <= (std::size_t{1} << 31); }
+}  // namespace
+
+Status VoxelGrid::init(Span<VoxelSlot> slots, Span<std::uint32_t> bricks, Span<BrickSlot> brick_slots,
+                       std::uint32_t max_probe, double max_load) {
   const std::size_t n = slots.size();
-  if (n < 64 || (n & (n - 1)) != 0 || n > (std::size_t{1} << 31)) return Status::kInvalidArgument;
+  if (!pow2_at_least_64(n) || !pow2_at_least_64(brick_slots.size())) return Status::kInvalidArgument;
   if (bricks.size() != kBrickCells || max_probe == 0 || !(max_load > 0.0 && max_load <= 1.0)) {
     return Status::kInvalidArgument;
   }
   slots_ = slots;
   bricks_ = bricks;
+  brick_slots_ = brick_slots;
+  brick_mask_ = static_cast<std::uint32_t>(brick_slots.size() - 1);
+  max_bricks_ = static_cast<std::uint32_t>(max_load * static_cast<double>(brick_slots.size()));
   mask_ = static_cast<std::uint32_t>(n - 1);
   max_probe_ = max_probe < mask_ ? max_probe : mask_;
   max_voxels_ = static_cast<std::uint32_t>(max_load * static_cast<double>(n));
@@ -21,6 +28,8 @@ Status VoxelGrid::init(Span<VoxelSlot> slots, Span<std::uint32_t> bricks, std::u
 void VoxelGrid::clear() {
   for (VoxelSlot& s : slots_) s = VoxelSlot{};
   for (std::uint32_t& b : bricks_) b = 0;
+  for (BrickSlot& b : brick_slots_) b = BrickSlot{};
+  brick_count_ = 0;
   for (std::uint32_t& h : height_count_) h = 0;
   top_level_ = -1;
   stats_ = VoxelGridStats{};
@@ -34,6 +43,61 @@ std::int64_t VoxelGrid::find_index(std::uint64_t w) const {
     if (k == kEmptyVoxelWord) return -1;
   }
   return -1;
+}
+
+const BrickSlot* VoxelGrid::find_brick(const VoxelKey& k) const {
+  const std::uint64_t w = pack_voxel_key(brick_of(k));
+  std::uint32_t i = brick_home(w);
+  for (std::uint32_t d = 0; d <= brick_mask_; ++d, i = (i + 1) & brick_mask_) {
+    const std::uint64_t key = brick_slots_[i].key;
+    if (key == w) return &brick_slots_[i];
+    if (key == kEmptyVoxelWord) return nullptr;
+  }
+  return nullptr;
+}
+
+BrickSlot* VoxelGrid::brick_for_insert(const VoxelKey& k) {
+  const std::uint64_t w = pack_voxel_key(brick_of(k));
+  std::uint32_t i = brick_home(w);
+  for (std::uint32_t d = 0; d <= brick_mask_; ++d, i = (i + 1) & brick_mask_) {
+    BrickSlot& b = brick_slots_[i];
+    if (b.key == w) return &b;
+    if (b.key == kEmptyVoxelWord) {
+      if (brick_count_ >= max_bricks_) return nullptr;
+      b = BrickSlot{};
+      b.key = w;
+      ++brick_count_;
+      return &b;
+    }
+  }
+  return nullptr;
+}
+
+void VoxelGrid::brick_clear_bit(const VoxelKey& k) {
+  const std::uint64_t w = pack_voxel_key(brick_of(k));
+  std::uint32_t i = brick_home(w);
+  for (std::uint32_t d = 0; d <= brick_mask_; ++d, i = (i + 1) & brick_mask_) {
+    BrickSlot& b = brick_slots_[i];
+    if (b.key == kEmptyVoxelWord) return;
+    if (b.key != w) continue;
+    const std::uint32_t bit = bit_in_brick(k);
+    b.bits[bit >> 6] &= ~(std::uint64_t{1} << (bit & 63));
+    if (--b.count != 0) return;
+    // Backward-shift deletion, as for voxels.
+    std::uint32_t hole = i, j = i;
+    for (std::uint32_t guard = 0; guard <= brick_mask_; ++guard) {
+      j = (j + 1) & brick_mask_;
+      if (brick_slots_[j].key == kEmptyVoxelWord) break;
+      const std::uint32_t h = brick_home(brick_slots_[j].key);
+      if (((j - h) & brick_mask_) >= ((j - hole) & brick_mask_)) {
+        brick_slots_[hole] = brick_slots_[j];
+        hole = j;
+      }
+    }
+    brick_slots_[hole] = BrickSlot{};
+    --brick_count_;
+    return;
+  }
 }
 
 const VoxelSlot* VoxelGrid::find(const VoxelKey& k) const {
@@ -57,6 +121,11 @@ Status VoxelGrid::add(const VoxelKey& k, std::uint32_t n, const std::int32_t s_c
     }
     if (s.key == kEmptyVoxelWord) {
       if (stats_.occupied_voxels >= max_voxels_) break;
+      BrickSlot* b = brick_for_insert(k);
+      if (b == nullptr) break;
+      const std::uint32_t bit = bit_in_brick(k);
+      b->bits[bit >> 6] |= std::uint64_t{1} << (bit & 63);
+      ++b->count;
       s.key = w;
       s.count = n;
       s.hit_seq = seq;
@@ -107,6 +176,7 @@ Status VoxelGrid::remove(const VoxelKey& k, std::uint32_t n, const std::int32_t 
   if (s.count != 0) return Status::kOk;
   --stats_.occupied_voxels;
   --bricks_[brick_index(k)];
+  brick_clear_bit(k);
   const std::int32_t l = height_level(k.z);
   --height_count_[l];
   while (top_level_ >= 0 && height_count_[top_level_] == 0) --top_level_;
@@ -115,7 +185,7 @@ Status VoxelGrid::remove(const VoxelKey& k, std::uint32_t n, const std::int32_t 
 }
 
 bool VoxelGrid::carve(const VoxelKey& k, std::uint32_t seq) {
-  if (!brick_occupied(k)) return false;
+  if (!voxel_occupied(k)) return false;
   const std::int64_t i = find_index(pack_voxel_key(k));
   if (i < 0) return false;
   VoxelSlot& s = slots_[static_cast<std::size_t>(i)];
@@ -124,7 +194,7 @@ bool VoxelGrid::carve(const VoxelKey& k, std::uint32_t seq) {
 }
 
 void VoxelGrid::mark_above_free(const VoxelKey& k, std::uint32_t seq) {
-  if (!brick_occupied(k)) return;
+  if (!voxel_occupied(k)) return;
   const std::int64_t i = find_index(pack_voxel_key(k));
   if (i < 0) return;
   VoxelSlot& s = slots_[static_cast<std::size_t>(i)];

@@ -42,6 +42,26 @@ constexpr std::uint32_t kBrickCells = kBrickDimX * kBrickDimY * kBrickDimZ;
 /// Height histogram of occupied voxels (for "stop above the map's top"), clamped.
 constexpr std::int32_t kHeightLevels = 4096;
 
+/// One occupied brick: which of its 512 voxels hold points. Lets a march test
+/// 8 neighbours with one small-table lookup and bit tests instead of 8 probes
+/// of the big table, and is exact (no torus aliasing).
+struct BrickSlot {
+  std::uint64_t key = kEmptyVoxelWord;  ///< pack_voxel_key(brick coordinates)
+  std::uint32_t count = 0;              ///< occupied voxels in the brick
+  std::uint32_t pad = 0;
+  std::uint64_t bits[8] = {0, 0, 0, 0, 0, 0, 0, 0};  ///< bit (x&7) + 8 (y&7) + 64 (z&7)
+};
+static_assert(sizeof(BrickSlot) == 80, "brick slot layout");
+
+inline VoxelKey brick_of(const VoxelKey& k) { return VoxelKey{k.x >> kBrickShift, k.y >> kBrickShift, k.z >> kBrickShift}; }
+inline std::uint32_t bit_in_brick(const VoxelKey& k) {
+  return static_cast<std::uint32_t>((k.x & 7) | ((k.y & 7) << 3) | ((k.z & 7) << 6));
+}
+inline bool brick_has(const BrickSlot& b, const VoxelKey& k) {
+  const std::uint32_t i = bit_in_brick(k);
+  return ((b.bits[i >> 6] >> (i & 63)) & 1u) != 0;
+}
+
 struct VoxelGridStats {
   std::uint32_t occupied_voxels = 0;
   std::uint64_t refused_points = 0;   ///< points whose voxel could not be created (full policy)
@@ -50,8 +70,10 @@ struct VoxelGridStats {
 
 class VoxelGrid {
  public:
-  /// slots.size() must be a power of two >= 64; bricks.size() == kBrickCells.
-  Status init(Span<VoxelSlot> slots, Span<std::uint32_t> bricks, std::uint32_t max_probe, double max_load);
+  /// slots.size() and brick_slots.size() must be powers of two >= 64; bricks.size() == kBrickCells.
+  /// A voxel whose brick cannot be registered (brick table past max_load) is refused like a full table.
+  Status init(Span<VoxelSlot> slots, Span<std::uint32_t> bricks, Span<BrickSlot> brick_slots, std::uint32_t max_probe,
+              double max_load);
   void clear();
 
   /// Adds n points with offset sum s_cm to voxel k, stamping hit_seq. Returns
@@ -68,11 +90,19 @@ class VoxelGrid {
   const VoxelSlot* find(const VoxelKey& k) const;
   /// Count as the queries see it: 0 when carved after its last hit (beyond-paper (a)).
   std::uint32_t effective_count(const VoxelKey& k) const {
-    if (!brick_occupied(k)) return 0;
+    if (!voxel_occupied(k)) return 0;
     const VoxelSlot* s = find(k);
     return s == nullptr ? 0u : effective_count(*s);
   }
   static std::uint32_t effective_count(const VoxelSlot& s) { return s.free_seq != 0 ? 0u : s.count; }
+  /// The occupied brick holding voxel k, or nullptr (exact).
+  const BrickSlot* find_brick(const VoxelKey& k) const;
+  /// True when voxel k holds points (raw, before carving); exact.
+  bool voxel_occupied(const VoxelKey& k) const {
+    if (!brick_occupied(k)) return false;
+    const BrickSlot* b = find_brick(k);
+    return b != nullptr && brick_has(*b, k);
+  }
   /// True when the brick (torus cell) of k holds at least one occupied voxel.
   bool brick_occupied(const VoxelKey& k) const { return bricks_[brick_index(k)] != 0; }
   /// Highest occupied voxel z index (clamped to the histogram; conservative). Empty map: INT32_MIN/2.
@@ -94,6 +124,9 @@ class VoxelGrid {
   std::uint32_t home(std::uint64_t w) const { return static_cast<std::uint32_t>(hash_voxel_word(w)) & mask_; }
   std::int64_t find_index(std::uint64_t w) const;
   void erase_at(std::uint32_t i);
+  BrickSlot* brick_for_insert(const VoxelKey& k);
+  void brick_clear_bit(const VoxelKey& k);
+  std::uint32_t brick_home(std::uint64_t w) const { return static_cast<std::uint32_t>(hash_voxel_word(w)) & brick_mask_; }
   static std::int32_t height_level(std::int32_t z) {
     const std::int32_t l = z + kHeightLevels / 2;
     return l < 0 ? 0 : (l >= kHeightLevels ? kHeightLevels - 1 : l);
@@ -101,6 +134,10 @@ class VoxelGrid {
 
   Span<VoxelSlot> slots_;
   Span<std::uint32_t> bricks_;
+  Span<BrickSlot> brick_slots_;
+  std::uint32_t brick_mask_ = 0;
+  std::uint32_t brick_count_ = 0;
+  std::uint32_t max_bricks_ = 0;
   std::uint32_t mask_ = 0;
   std::uint32_t max_probe_ = 0;
   std::uint32_t max_voxels_ = 0;

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
+#include <algorithm>
 #include <optional>
 #include <random>
 #include <vector>
@@ -63,6 +64,17 @@ struct Scene {
       if (t > 0.0 && t < best) { best = t; hit = true; }
     }
     return hit ? std::optional<double>(best) : std::nullopt;
+  }
+  /// The boxes within radius_m (horizontal) of c: speeds up scanning a long street.
+  Scene near(const Eigen::Vector3d& c, double radius_m) const {
+    Scene out;
+    out.ground = ground;
+    for (const Box& b : boxes) {
+      const double dx = std::max({b.lo.x() - c.x(), 0.0, c.x() - b.hi.x()});
+      const double dy = std::max({b.lo.y() - c.y(), 0.0, c.y() - b.hi.y()});
+      if (dx * dx + dy * dy <= radius_m * radius_m) out.boxes.push_back(b);
+    }
+    return out;
   }
   /// Exact visibility of a satellite in direction u from antenna o (within d_max).
   bool blocked(const Eigen::Vector3d& o, const Eigen::Vector3d& u, double d_max = 250.0) const {
@@ -218,6 +230,26 @@ inline Scene street_canyon(std::uint32_t seed, double half_width_m, double lengt
       y += l + gap(rng);
     }
   }
+  return s;
+}
+
+}  // namespace skyray::test
+
+namespace skyray::test {
+
+/// The benchmark/accuracy street: a canyon of buildings (10-60 m) either side
+/// of a 20 m road, parked cars, lamp poles every 30 m, one sign gantry.
+inline Scene benchmark_street(std::uint32_t seed, double length_m) {
+  Scene s = street_canyon(seed, 10.0, length_m, 10.0, 60.0);
+  std::mt19937 rng(seed + 1);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (double y = -length_m / 2; y < length_m / 2; y += 30.0) {
+    s.boxes.push_back({{8.6, y, 0.0}, {8.9, y + 0.3, 8.0}});     // lamp pole, east kerb
+    s.boxes.push_back({{-8.9, y + 15, 0.0}, {-8.6, y + 15.3, 8.0}});
+    if (u01(rng) < 0.6) s.boxes.push_back({{6.0, y + 5, 0.0}, {7.8, y + 9.5, 1.5}});  // parked car
+    if (u01(rng) < 0.6) s.boxes.push_back({{-7.8, y + 20, 0.0}, {-6.0, y + 24.5, 1.5}});
+  }
+  s.boxes.push_back({{-10.0, 40.0, 5.5}, {10.0, 41.0, 7.0}});  // sign gantry
   return s;
 }
 
