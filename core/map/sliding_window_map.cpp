@@ -216,8 +216,15 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
       continue;
     }
     if (!grid_.carve(dda.key, seq) && params_.unobserved_outcome) {
-      // An empty voxel seen free: tell the column below that its top is observed (b).
-      grid_.mark_above_free(VoxelKey{dda.key.x, dda.key.y, dda.key.z - 1}, seq);
+      // An empty voxel seen free: tell the nearest occupied voxel below (within
+      // the column depth the march looks down) that the space above it is observed (b).
+      for (std::uint32_t d = 1; d <= params_.unobserved_column_depth; ++d) {
+        const VoxelKey below{dda.key.x, dda.key.y, dda.key.z - static_cast<std::int32_t>(d)};
+        if (grid_.voxel_occupied(below)) {
+          grid_.mark_above_free(below, seq);
+          break;
+        }
+      }
     }
     dda.next();
   }

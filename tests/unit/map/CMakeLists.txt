@@ -2,3 +2,8 @@ skyray_add_gtest(test_map_scenes SOURCES test_map_scenes.cpp LIBS skyray_map LAB
 skyray_add_gtest(test_map_property SOURCES test_map_property.cpp LIBS skyray_map LABELS map)
 skyray_add_gtest(test_map_noalloc SOURCES test_map_noalloc.cpp LIBS skyray_map LABELS map)
 skyray_add_gtest(test_map_bad_input SOURCES test_map_bad_input.cpp LIBS skyray_map LABELS map)
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp)
+if(NANOFLANN_INCLUDE_DIR)
+  skyray_add_gtest(test_map_accuracy SOURCES test_map_accuracy.cpp LIBS skyray_map LABELS map slow)
+  target_include_directories(test_map_accuracy SYSTEM PRIVATE ${NANOFLANN_INCLUDE_DIR})
+endif()
