@@ -26,6 +26,12 @@ MarchResult RayMarcher::march_from(const Eigen::Vector3d& origin, const Eigen::V
     r.status = Status::kInvalidArgument;
     return r;
   }
+  // Keep every step point inside the packable voxel range (integer indices cannot overflow).
+  const double limit_m = (kVoxelIndexLimit - 2) * params_.voxel_size_m - params_.max_distance_m - start_m;
+  if (origin.cwiseAbs().maxCoeff() > limit_m) {
+    r.status = Status::kInvalidArgument;
+    return r;
+  }
   const Eigen::Vector3d u = dir / n;
   return mode == MarchMode::kVoxelDda ? march_dda(origin, u, start_m, profile)
                                       : march_fixed(origin, u, start_m, profile);

@@ -11,7 +11,7 @@ bool finite3(double x, double y, double z) { return std::isfinite(x) && std::isf
 
 std::int16_t to_cm16(double v_m) {
   // |v| <= max_range_m <= 300 m (checked in init), so the cast cannot overflow.
-  return static_cast<std::int16_t>(std::lround(v_m * 100.0));
+  return static_cast<std::int16_t>(fast_round(v_m * 100.0));
 }
 
 /// Validated, renormalised rotation; false when the quaternion is unusable.
@@ -66,9 +66,9 @@ VoxelKey SlidingWindowMap::key_of(const Eigen::Vector3d& p) const {
 
 void SlidingWindowMap::offset_cm(const Eigen::Vector3d& p, const VoxelKey& k, std::int32_t out[3]) const {
   const double v = params_.voxel_size_m;
-  out[0] = static_cast<std::int32_t>(std::lround((p.x() - k.x * v) * 100.0));
-  out[1] = static_cast<std::int32_t>(std::lround((p.y() - k.y * v) * 100.0));
-  out[2] = static_cast<std::int32_t>(std::lround((p.z() - k.z * v) * 100.0));
+  out[0] = fast_round((p.x() - k.x * v) * 100.0);
+  out[1] = fast_round((p.y() - k.y * v) * 100.0);
+  out[2] = fast_round((p.z() - k.z * v) * 100.0);
 }
 
 void SlidingWindowMap::group_frame(const FrameRecord& f, Span<const PackedPoint> pts) {
@@ -198,29 +198,46 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
                                            std::uint32_t seq) {
   const double v = params_.voxel_size_m;
   const double brick_m = v * (1 << kBrickShift);
+  const bool unobs = params_.unobserved_outcome;
+  const auto depth = static_cast<std::int32_t>(params_.unobserved_column_depth);
   VoxelDda dda;
   dda.init(o, u, 0.0, v);
   std::uint64_t visits = 0;
+  // Bricks of the current voxel and of the one below it, looked up once per brick change.
+  VoxelKey cur_b{INT32_MIN, INT32_MIN, INT32_MIN};
+  const BrickSlot* cur = nullptr;
+  const BrickSlot* below_brick = nullptr;
   // Bounded: each iteration advances at least one voxel or one whole brick.
   const auto max_iter = static_cast<std::uint32_t>(3.0 * length_m / v) + 8u;
   for (std::uint32_t it = 0; it < max_iter && dda.t_m < length_m; ++it) {
     ++visits;
-    if (!grid_.brick_occupied(dda.key)) {
-      // Empty brick: jump to where the ray leaves it.
-      const Eigen::Vector3d lo((dda.key.x >> kBrickShift) * brick_m, (dda.key.y >> kBrickShift) * brick_m,
-                               (dda.key.z >> kBrickShift) * brick_m);
+    const VoxelKey bk = brick_of(dda.key);
+    if (bk != cur_b) {
+      cur_b = bk;
+      cur = grid_.brick_occupied(dda.key) ? grid_.find_brick(dda.key) : nullptr;
+      const VoxelKey under{dda.key.x, dda.key.y, dda.key.z - (1 << kBrickShift)};
+      below_brick = unobs && grid_.brick_occupied(under) ? grid_.find_brick(under) : nullptr;
+    }
+    if (cur == nullptr && below_brick == nullptr) {
+      // Nothing to carve or to mark here: jump to where the ray leaves the brick.
+      const Eigen::Vector3d lo(bk.x * brick_m, bk.y * brick_m, bk.z * brick_m);
       const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m);
       const double t_exit = ray_box_exit_m(o, u, lo, hi);
       if (!(t_exit < length_m)) break;
       dda.init(o, u, t_exit + 1e-6, v);
       continue;
     }
-    if (!grid_.carve(dda.key, seq) && params_.unobserved_outcome) {
+    if (cur != nullptr && brick_has(*cur, dda.key)) {
+      grid_.carve(dda.key, seq);
+    } else if (unobs) {
       // An empty voxel seen free: tell the nearest occupied voxel below (within
       // the column depth the march looks down) that the space above it is observed (b).
-      for (std::uint32_t d = 1; d <= params_.unobserved_column_depth; ++d) {
-        const VoxelKey below{dda.key.x, dda.key.y, dda.key.z - static_cast<std::int32_t>(d)};
-        if (grid_.voxel_occupied(below)) {
+      const std::int32_t in_brick = dda.key.z & ((1 << kBrickShift) - 1);
+      for (std::int32_t d = 1; d <= depth; ++d) {
+        const VoxelKey below{dda.key.x, dda.key.y, dda.key.z - d};
+        const BrickSlot* b = d <= in_brick ? cur : (d <= in_brick + (1 << kBrickShift) ? below_brick : nullptr);
+        if (d > in_brick + (1 << kBrickShift)) break;
+        if (b != nullptr && brick_has(*b, below)) {
           grid_.mark_above_free(below, seq);
           break;
         }

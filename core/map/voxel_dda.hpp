@@ -60,9 +60,11 @@ inline double ray_box_exit_m(const Eigen::Vector3d& origin, const Eigen::Vector3
   double t_exit = std::numeric_limits<double>::infinity();
   for (int a = 0; a < 3; ++a) {
     if (dir[a] > 0.0) {
-      t_exit = std::fmin(t_exit, (hi[a] - origin[a]) / dir[a]);
+      const double t = (hi[a] - origin[a]) / dir[a];
+      t_exit = t < t_exit ? t : t_exit;
     } else if (dir[a] < 0.0) {
-      t_exit = std::fmin(t_exit, (lo[a] - origin[a]) / dir[a]);
+      const double t = (lo[a] - origin[a]) / dir[a];
+      t_exit = t < t_exit ? t : t_exit;
     }
   }
   return t_exit;

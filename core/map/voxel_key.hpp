@@ -50,9 +50,17 @@ constexpr std::uint64_t hash_voxel_word(std::uint64_t w) {
   return w;
 }
 
-/// Voxel holding coordinate c [m] (floor, so -0.1 m is voxel -1). Caller ensures finiteness.
-inline std::int32_t voxel_index(double c_m, double inv_voxel_m) {
-  return static_cast<std::int32_t>(std::floor(c_m * inv_voxel_m));
+/// floor() as truncation plus fix-up: std::floor is a library call on targets
+/// without SSE4.1 / FPv5 rounding instructions, and this sits in every inner loop.
+/// Caller ensures |x| < 2^31 and finiteness (all callers validate ranges first).
+inline std::int32_t fast_floor(double x) {
+  const auto i = static_cast<std::int32_t>(x);
+  return i - static_cast<std::int32_t>(x < static_cast<double>(i));
 }
+/// Round half away from zero (same as std::lround) for |x| < 2^31.
+inline std::int32_t fast_round(double x) { return static_cast<std::int32_t>(x + (x >= 0.0 ? 0.5 : -0.5)); }
+
+/// Voxel holding coordinate c [m] (floor, so -0.1 m is voxel -1). Caller ensures finiteness.
+inline std::int32_t voxel_index(double c_m, double inv_voxel_m) { return fast_floor(c_m * inv_voxel_m); }
 
 }  // namespace skyray
