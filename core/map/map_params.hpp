@@ -62,7 +62,8 @@ struct MapParams {
   bool carving = true;              ///< beams clear the occupied voxels they pass
   double carve_margin_m = 1.0;      ///< stop carving this far before a beam's return [m]
   double carve_max_range_m = 60.0;  ///< carve at most this far along a beam (no-return beams too) [m]
-  std::uint32_t carve_beam_stride = 4;  ///< use every n-th beam of a frame for carving [-]
+  std::uint32_t carve_beams_per_frame = 2048;  ///< carving budget: beams of a frame evenly subsampled to this; 0 = all [-]
+  std::uint32_t carve_frame_stride = 1;  ///< carve with every n-th frame; >1 leaves fresh trails of movers [-]
   bool carve_ego_volume = true;     ///< the vehicle's own box (at each pose) is free space
   // --- beyond the paper (b): unobserved space ---------------------------------
   bool unobserved_outcome = true;   ///< report "likely blocked" above occupied, never-observed columns

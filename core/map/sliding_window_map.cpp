@@ -189,7 +189,8 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
     stats_.points_truncated += rep.truncated;
     stats_.points_refused += rep.refused_by_grid;
   }
-  if (params_.carving) carve_frame(in, seq, &rep);
+  const std::uint32_t fstride = params_.carve_frame_stride == 0 ? 1u : params_.carve_frame_stride;
+  if (params_.carving && seq % fstride == 0) carve_frame(in, seq, &rep);
   if (params_.carve_ego_volume) carve_ego_box(r, t, seq);
   return rep;
 }
@@ -252,7 +253,10 @@ void SlidingWindowMap::carve_frame(const LidarFrameInput& in, std::uint32_t seq,
   Eigen::Matrix3d r;
   if (!usable_rotation(in.q_map_lidar, params_.quat_norm_tolerance, &r)) return;
   const Eigen::Vector3d& t = in.t_map_lidar_m;
-  const std::uint32_t stride = params_.carve_beam_stride == 0 ? 1u : params_.carve_beam_stride;
+  // Even subsampling to the beam budget bounds the cost per frame whatever the sensor density.
+  const std::size_t total = in.points.size() + in.no_return_dirs.size();
+  const std::size_t budget = params_.carve_beams_per_frame;
+  const std::size_t stride = budget == 0 || total <= budget ? 1u : (total + budget - 1) / budget;
   std::uint32_t beams = 0;
   std::uint64_t visits = 0;
   for (std::size_t i = 0; i < in.points.size(); i += stride) {

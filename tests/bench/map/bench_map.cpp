@@ -164,10 +164,10 @@ struct World {
     InsertReport r = map.insert_frame(f.input());
     const double t1 = Clock::now();
     if (insert_ms != nullptr) *insert_ms += t1 - t0;
-    map.carve_frame(f.input(), r.seq, &r);
+    if (r.seq % map.params().carve_frame_stride == 0) map.carve_frame(f.input(), r.seq, &r);
     carve_ms += Clock::now() - t1;
     carve_visits += r.carve_voxel_visits;
-    ++carved;
+    ++carved;  // per inserted frame: the carving cost amortised over the frames
     return r;
   }
   /// Frames currently in the grid's window (indices into frames).
@@ -213,9 +213,9 @@ void BM_Grid_InsertEvict(benchmark::State& st) {
   }
   if (n > 0) g_summary["grid"]["insert_evict_ms"] = total_ms / n;
   g_summary["grid"]["carve_frame_ms"] = w.carve_ms / w.carved;
-  // 10 LiDAR frames per 1 Hz GNSS epoch, every frame carved with every 4th beam.
+  // 10 LiDAR frames per 1 Hz GNSS epoch (every carve_frame_stride-th frame carved, every carve_beam_stride-th beam).
   g_summary["grid"]["carve_epoch_ms"] = 10.0 * w.carve_ms / w.carved;
-  st.counters["carve_ms_per_frame"] = w.carve_ms / w.carved;
+  st.counters["carve_ms_per_inserted_frame"] = w.carve_ms / w.carved;
   st.counters["carve_voxel_visits_per_frame"] = static_cast<double>(w.carve_visits) / w.carved;
   st.counters["points_per_frame"] = static_cast<double>(w.window_points()) / w.map.ring().size();
 }
