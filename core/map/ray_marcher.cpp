@@ -9,6 +9,30 @@ namespace {
 
 bool finite_vec(const Eigen::Vector3d& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
+/// Two-entry cache of brick lookups: consecutive steps mostly stay in one or
+/// two bricks, so most steps cost no hash probe at all.
+class BrickCache {
+ public:
+  explicit BrickCache(const VoxelGrid& g) : g_(&g) {}
+  const BrickSlot* get(const VoxelKey& voxel) {
+    const VoxelKey bk = brick_of(voxel);
+    for (int i = 0; i < 2; ++i) {
+      if (key_[i] == bk) return slot_[i];
+    }
+    const int i = next_;
+    next_ ^= 1;
+    key_[i] = bk;
+    slot_[i] = g_->brick_occupied(voxel) ? g_->find_brick(voxel) : nullptr;
+    return slot_[i];
+  }
+
+ private:
+  const VoxelGrid* g_;
+  VoxelKey key_[2] = {{INT32_MIN, INT32_MIN, INT32_MIN}, {INT32_MIN, INT32_MIN, INT32_MIN}};
+  const BrickSlot* slot_[2] = {nullptr, nullptr};
+  int next_ = 0;
+};
+
 }  // namespace
 
 MarchResult RayMarcher::march(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir,
@@ -68,6 +92,7 @@ MarchResult RayMarcher::march_fixed(const Eigen::Vector3d& o, const Eigen::Vecto
   const auto n_steps = static_cast<std::uint32_t>(std::floor((prm.max_distance_m - start_m) / step)) + 1u;
   const double brick_m = v * (1 << kBrickShift);
   const bool unobs = prm.unobserved_outcome && climbing;
+  BrickCache cache(g);
   r.distance_m = prm.max_distance_m;
   std::uint32_t k = 0;
   for (; k < n_steps; ++k) {
@@ -106,15 +131,16 @@ MarchResult RayMarcher::march_fixed(const Eigen::Vector3d& o, const Eigen::Vecto
     const VoxelSlot* hit[8] = {};
     VoxelKey hk[8];
     int nh = 0;
-    // One brick lookup serves the whole block in the common case.
-    const BrickSlot* brick = one_brick ? g.find_brick(b) : nullptr;
+    // One (cached) brick lookup serves the whole block in the common case.
+    const BrickSlot* brick = one_brick ? cache.get(b) : nullptr;
     if (one_brick && brick == nullptr && !look_down) {  // torus alias: really empty
       if (k < profile.size()) profile[k] = 0;
       continue;
     }
     for (int c = 0; c < 8; ++c) {
       const VoxelKey q{b.x + (c & 1), b.y + ((c >> 1) & 1), b.z + ((c >> 2) & 1)};
-      if (one_brick ? (brick == nullptr || !brick_has(*brick, q)) : !g.voxel_occupied(q)) continue;
+      const BrickSlot* bq = one_brick ? brick : cache.get(q);
+      if (bq == nullptr || !brick_has(*bq, q)) continue;
       const VoxelSlot* s = g.find(q);
       if (s == nullptr) continue;
       const std::uint32_t ec = VoxelGrid::effective_count(*s);
