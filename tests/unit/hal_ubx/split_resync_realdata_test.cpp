@@ -140,6 +140,7 @@ TEST(SplitResyncRealData, GarbageBetweenFramesIsSkippedAndCounted) {
 TEST(SplitResyncRealData, BitFlipLosesOnlyThatFrame) {
   const auto bytes = both_fixtures();
   const auto starts = frame_starts(bytes);
+  ASSERT_EQ(starts.size(), 19u);  // fails (not passes vacuously) without the fixtures
   for (std::size_t f = 0; f < starts.size(); ++f) {
     auto damaged = bytes;
     damaged[starts[f] + 10] ^= 0x10;  // inside the payload (every frame here is longer than 4 bytes)
@@ -152,6 +153,7 @@ TEST(SplitResyncRealData, BitFlipLosesOnlyThatFrame) {
 TEST(SplitResyncRealData, TruncatedFrameDoesNotEatTheNextOne) {
   const auto bytes = both_fixtures();
   const auto starts = frame_starts(bytes);
+  ASSERT_EQ(starts.size(), 19u);
   for (std::size_t f = 0; f + 1 < starts.size(); ++f) {
     std::vector<std::uint8_t> cut(bytes.begin(), bytes.begin() + static_cast<long>(starts[f + 1] - 5));
     cut.insert(cut.end(), bytes.begin() + static_cast<long>(starts[f + 1]), bytes.end());
