@@ -1,5 +1,3 @@
-# The hal/ubx sources are compiled into the target itself (not taken from
-# skyray_hal) so that libFuzzer's coverage instrumentation sees them:
-# skyray_add_fuzzer only instruments the target's own sources.
-file(GLOB SKYRAY_UBX_FUZZ_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/hal/ubx/*.cpp)
-skyray_add_fuzzer(ubx SOURCES ubx_fuzz.cpp ${SKYRAY_UBX_FUZZ_SOURCES} LIBS skyray_core)
+# Fuzz builds instrument every library (top CMakeLists.txt), so skyray_hal's
+# coverage reaches libFuzzer.
+skyray_add_fuzzer(ubx SOURCES ubx_fuzz.cpp LIBS skyray_hal)
