@@ -13,7 +13,19 @@ add_library(skyray_sim STATIC
   lidar_model.cpp
   lidar_sim.cpp
   signal_path.cpp
+  pose_sensors.cpp
+  gnss_sim.cpp
+  rinex_obs_writer.cpp
+  sim_runner.cpp
+  sim_command.cpp
+  rtklib_check.cpp
 )
 target_include_directories(skyray_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(skyray_sim PUBLIC skyray_ports skyray_core ccd Threads::Threads)
+target_compile_definitions(skyray_sim PRIVATE SKYRAY_SIM_DEFAULT_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 skyray_target_options(skyray_sim)
+
+add_executable(skyray_sim_tool sim_tool_main.cpp)
+target_link_libraries(skyray_sim_tool PRIVATE skyray_sim)
+skyray_target_options(skyray_sim_tool)
+set_target_properties(skyray_sim_tool PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
