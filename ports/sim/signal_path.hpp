@@ -7,7 +7,7 @@
 //                law of reflection), require it on the face and both legs
 //                clear; delay = |S - A'| - |S - A| (reflected minus direct);
 //  - diffracted: blocked, no reflection, but the direct ray enters its first
-//                blocker < 1.5 m below the roof: knife-edge path over that edge;
+//                blocker < 0.6 m below the roof: knife-edge path over that edge;
 //  - blocked:    none of these; the receiver does not track the signal.
 // Positions are ENU metres in the scene frame; the satellite is at its real
 // (Earth-fixed, at reception) position, so delays are exact path differences.
@@ -34,7 +34,7 @@ struct SignalPath {
 
 struct SignalPathOptions {
   double reflector_radius_m = 300.0;  ///< faces farther than this are not tried
-  double diffraction_edge_m = 1.5;
+  double diffraction_edge_m = 0.6;
 };
 
 /// dynamic: bus bodies at the epoch (Scene::buses_at).

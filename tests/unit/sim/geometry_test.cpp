@@ -155,16 +155,20 @@ TEST(SignalPath, MirrorReflectionHandComputed) {
 
 TEST(SignalPath, ReflectionPointAboveShortWallIsRejectedThenKnifeEdge) {
   // Wall 5 m high: the reflection point (7.77 m) is off the face. The direct
-  // ray enters the 4.4 m box at 3.155 m, 1.245 m under its roof: diffraction
-  // over the edge (-2, 0, 4.45).
+  // ray enters the 4.4 m box at 3.155 m, 1.245 m under its roof: with a
+  // 1.5 m edge zone, diffraction over the edge (-2, 0, 4.45).
   ReflectionScene rs(5.0);
   QueryScratch scratch;
   rs.scene.make_scratch(&scratch);
-  const SignalPath sp = trace_signal(rs.scene, {}, rs.antenna, rs.sat, SignalPathOptions{}, &scratch);
+  SignalPathOptions wide;
+  wide.diffraction_edge_m = 1.5;
+  const SignalPath sp = trace_signal(rs.scene, {}, rs.antenna, rs.sat, wide, &scratch);
   ASSERT_EQ(sp.kind, PathKind::kDiffracted);
   const double ex = 2.0, ez = 2.45;  // edge minus antenna
   const double expected = std::hypot(ex, ez) - (std::cos(30 * kDeg) * ex + std::sin(30 * kDeg) * ez);
   EXPECT_NEAR(sp.delay_m, expected, 1e-4);
+  // With the default 0.6 m edge zone the same ray is simply not received.
+  EXPECT_EQ(trace_signal(rs.scene, {}, rs.antenna, rs.sat, SignalPathOptions{}, &scratch).kind, PathKind::kBlocked);
 }
 
 TEST(SignalPath, OpenSkyIsLos) {
