@@ -1,2 +1,5 @@
 skyray_add_gtest(sim_geometry_test SOURCES geometry_test.cpp LIBS skyray_sim LABELS unit)
 skyray_add_gtest(sim_visibility_test SOURCES visibility_test.cpp LIBS skyray_sim LABELS unit)
+skyray_add_gtest(sim_determinism_test SOURCES determinism_test.cpp LIBS skyray_sim LABELS unit)
+# Reads the Hong Kong broadcast ephemerides in ../shared/data and runs Debian rnx2rtkp.
+skyray_add_gtest(sim_realdata_test SOURCES sim_realdata_test.cpp LIBS skyray_sim LABELS realdata)

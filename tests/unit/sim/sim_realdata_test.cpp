@@ -1,0 +1,157 @@
+// Simulator checks that need the real Hong Kong broadcast ephemerides
+// (../shared/data/hk-tst-2020-f9p-static): RTKLIB SPP on the noise-free open
+// preset, NLOS labels of a real-ephemeris deep drive against the brute-force
+// oracle, the deep preset being hard, and determinism including GNSS.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/time/gnss_time.hpp"
+#include "ports/rinex/rinex_nav_reader.hpp"
+#include "ports/sim/city_builder.hpp"
+#include "ports/sim/gnss_sim.hpp"
+#include "ports/sim/rtklib_check.hpp"
+#include "ports/sim/sim_runner.hpp"
+#include "tests/common/test_data.hpp"
+#include "tests/unit/sim/brute_force_visibility.hpp"
+
+namespace fs = std::filesystem;
+
+namespace skyray::sim {
+namespace {
+
+SimOptions gnss_only(const std::string& preset, double duration_s, bool noise, const fs::path& out) {
+  SimOptions o;
+  o.preset = preset;
+  o.seed = 7;
+  o.duration_s = duration_s;
+  o.noise = noise;
+  o.lidar = false;
+  o.out_dir = out.string();
+  o.shared_data_dir = skyray::test::shared_data_dir();
+  return o;
+}
+
+TEST(SimRealData, OpenNoiseFreeRtklibSppWithinHalfMetreEveryEpoch) {
+  const fs::path out = fs::temp_directory_path() / "skyray_sim_open";
+  fs::remove_all(out);
+  SimSummary s;
+  std::string err;
+  ASSERT_TRUE(run_sim(gnss_only("open", 120.0, false, out), &s, &err)) << err;
+  EXPECT_EQ(s.tracked, s.tracked_los);  // open sky: nothing blocks
+  EXPECT_GT(s.tracked, 121 * 20);       // GPS+BDS+GAL over Hong Kong: > 20 per epoch
+  RtklibCheck c;
+  ASSERT_TRUE(run_rtklib_check(out.string(), 15.0, &c, &err)) << err;
+  std::printf("%s", format_rtklib_check(c).c_str());
+  EXPECT_EQ(c.epochs_obs, 121);
+  EXPECT_EQ(c.epochs_solved, 121);
+  EXPECT_EQ(c.epochs_compared, 121);
+  EXPECT_LT(c.max_3d_m, 0.5);
+  fs::remove_all(out);
+}
+
+TEST(SimRealData, DeepPresetIsHard) {
+  const fs::path out = fs::temp_directory_path() / "skyray_sim_deep";
+  fs::remove_all(out);
+  SimSummary s;
+  std::string err;
+  ASSERT_TRUE(run_sim(gnss_only("deep", 300.0, true, out), &s, &err)) << err;
+  std::printf("%s", format_summary(s).c_str());
+  ASSERT_GT(s.tracked_low, 50);
+  EXPECT_GE(static_cast<double>(s.tracked_low_nlos), 0.30 * static_cast<double>(s.tracked_low));
+  RtklibCheck c;
+  ASSERT_TRUE(run_rtklib_check(out.string(), 15.0, &c, &err)) << err;
+  std::printf("%s", format_rtklib_check(c).c_str());
+  ASSERT_GT(c.epochs_compared, 30);
+  EXPECT_GE(c.mean_2d_m, 10.0);
+  fs::remove_all(out);
+}
+
+// Every satellite-epoch of a real-ephemeris deep drive, re-derived by the oracle.
+TEST(SimRealData, DeepDriveLabelsMatchBruteForceOnEverySatelliteEpoch) {
+  PresetParams preset;
+  ASSERT_TRUE(preset_by_name("deep", &preset));
+  const double duration = 120.0;
+  const Scene scene = build_city(preset, 21, duration);
+  ports::NavData nav;
+  ports::ParseError perr;
+  for (const char* f : {"hksc155c.20n", "hksc155d.20n", "hksc155c.20b", "hksc155d.20b", "hksc155c.20l", "hksc155d.20l"})
+    ASSERT_TRUE(ports::read_rinex_nav(skyray::test::shared_data(std::string("hk-tst-2020-f9p-static/") + f), &nav, &perr))
+        << perr.to_string();
+  nav.finalize();
+  GnssSimConfig cfg;
+  cfg.t0 = from_calendar(2020, 6, 3, 3, 3, 0.0);
+  cfg.duration_s = duration;
+  cfg.systems = system_bit(GnssSystem::kGps) | system_bit(GnssSystem::kBeidou) | system_bit(GnssSystem::kGalileo);
+  cfg.seed = 21;
+  cfg.enu_origin.lat_rad = 22.2999154 * kDegToRad;
+  cfg.enu_origin.lon_rad = 114.1777075 * kDegToRad;
+  cfg.enu_origin.height_m = 3.0;
+  const std::vector<GnssEpoch> epochs = simulate_gnss(scene, VehicleRig::standard(), nav, cfg);
+  ASSERT_EQ(epochs.size(), 121u);
+  const SignalPathOptions opt;
+  int compared = 0, nlos = 0, mismatches = 0;
+  for (const GnssEpoch& ep : epochs) {
+    const std::vector<ConvexPrism> buses = scene.buses_at(ep.t_s);
+    for (const SatEpoch& se : ep.sats) {
+      const test::BruteForceResult bf = test::brute_force_trace(scene.statics, buses, se.antenna_enu, se.sat_enu,
+                                                                opt.reflector_radius_m, opt.diffraction_edge_m);
+      ++compared;
+      bool ok = static_cast<int>(se.path.kind) == bf.kind;
+      if (ok && (se.path.kind == PathKind::kReflected || se.path.kind == PathKind::kDiffracted)) {
+        ++nlos;
+        ok = std::fabs(se.path.delay_m - bf.delay_m) < 1e-3;
+        const Eigen::Vector3d& r = se.path.reflection_point;
+        EXPECT_NEAR(se.path.delay_m,
+                    (se.sat_enu - r).norm() + (r - se.antenna_enu).norm() - (se.sat_enu - se.antenna_enu).norm(), 1e-3);
+      }
+      if (!ok) {
+        ++mismatches;
+        ADD_FAILURE() << "t=" << ep.t_s << " sat " << static_cast<int>(se.sat.sys) << "/" << int(se.sat.prn)
+                      << " sim " << static_cast<int>(se.path.kind) << " " << se.path.delay_m << " brute " << bf.kind
+                      << " " << bf.delay_m;
+      }
+    }
+  }
+  std::printf("satellite-epochs compared %d, NLOS %d, mismatches %d\n", compared, nlos, mismatches);
+  EXPECT_EQ(mismatches, 0);
+  EXPECT_GT(compared, 121 * 25);
+  EXPECT_GT(nlos, 100);
+}
+
+std::map<std::string, std::string> tree(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    std::ifstream in(e.path(), std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    out[fs::relative(e.path(), dir).string()] = ss.str();
+  }
+  return out;
+}
+
+TEST(SimRealData, GnssOutputIsDeterministic) {
+  const fs::path base = fs::temp_directory_path() / "skyray_sim_det_gnss";
+  fs::remove_all(base);
+  SimSummary s;
+  std::string err;
+  ASSERT_TRUE(run_sim(gnss_only("medium", 20.0, true, base / "a"), &s, &err)) << err;
+  ASSERT_TRUE(run_sim(gnss_only("medium", 20.0, true, base / "b"), &s, &err)) << err;
+  SimOptions other = gnss_only("medium", 20.0, true, base / "c");
+  other.seed = 8;
+  ASSERT_TRUE(run_sim(other, &s, &err)) << err;
+  const auto a = tree(base / "a"), b = tree(base / "b"), c = tree(base / "c");
+  ASSERT_TRUE(a.count("gnss/obs.rnx") && a.count("truth/nlos.csv"));
+  EXPECT_TRUE(a == b);
+  EXPECT_NE(a.at("gnss/obs.rnx"), c.at("gnss/obs.rnx"));
+  EXPECT_NE(a.at("truth/nlos.csv"), c.at("truth/nlos.csv"));
+  fs::remove_all(base);
+}
+
+}  // namespace
+}  // namespace skyray::sim
