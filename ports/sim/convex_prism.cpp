@@ -32,6 +32,14 @@ FacePlane side_face_plane(const ConvexPrism& p, int face) {
   return fp;
 }
 
+void ConvexPrism::cache_planes() {
+  plane_cache.clear();
+  for (int i = 0; i < vertex_count(); ++i) {
+    const FacePlane fp = side_face_plane(*this, i);
+    plane_cache.emplace_back(fp.normal.x(), fp.normal.y(), fp.offset_m);
+  }
+}
+
 bool clip_ray(const ConvexPrism& p, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t_min,
               double t_max, double* t_enter_out, int* face_out) {
   double t0 = t_min;
@@ -54,9 +62,16 @@ bool clip_ray(const ConvexPrism& p, const Eigen::Vector3d& origin, const Eigen::
     }
     return t0 <= t1;
   };
-  for (int i = 0; i < n; ++i) {
-    const FacePlane fp = side_face_plane(p, i);
-    if (!clip(fp.normal, fp.offset_m, i)) return false;
+  if (static_cast<int>(p.plane_cache.size()) == n) {
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d& c = p.plane_cache[static_cast<std::size_t>(i)];
+      if (!clip(Eigen::Vector3d(c.x(), c.y(), 0.0), c.z(), i)) return false;
+    }
+  } else {
+    for (int i = 0; i < n; ++i) {
+      const FacePlane fp = side_face_plane(p, i);
+      if (!clip(fp.normal, fp.offset_m, i)) return false;
+    }
   }
   if (!clip(Eigen::Vector3d(0, 0, 1), p.z_top_m, n)) return false;
   if (!clip(Eigen::Vector3d(0, 0, -1), -p.z_bottom_m, n + 1)) return false;

@@ -12,8 +12,13 @@ enum class ObjectKind : int { kBuilding = 0, kBus, kPole, kTreeTrunk, kTreeCrown
 
 const char* object_kind_name(ObjectKind k);
 
+struct FacePlane;
+
 struct ConvexPrism {
   std::vector<Eigen::Vector2d> footprint;  ///< CCW, convex, >= 3 vertices
+  /// Side-face planes cached by cache_planes() (ray casting calls clip_ray
+  /// hundreds of millions of times); empty = computed on the fly.
+  std::vector<Eigen::Vector3d> plane_cache;  ///< (nx, ny, offset) per side face
   double z_bottom_m = 0.0;
   double z_top_m = 0.0;
   ObjectKind kind = ObjectKind::kBuilding;
@@ -21,6 +26,7 @@ struct ConvexPrism {
   int id = -1;
 
   int vertex_count() const { return static_cast<int>(footprint.size()); }
+  void cache_planes();
 };
 
 /// Outward unit normal and offset of side face i (edge i -> i+1): inside is n.x <= d.

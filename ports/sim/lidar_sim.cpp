@@ -56,8 +56,18 @@ std::vector<LidarPoint> simulate_lidar_frame(const Scene& scene, const VehicleRi
     const double t_col = c * seq_s;
     const double t_abs = spec.t_start_s + t_col;
     // Buses move < 1 cm in 16 sequences (0.74 ms): refresh them that often.
-    if (c % 16 == 0) buses = scene.buses_at(t_abs);
     const BodyPose bp = scene.ego.pose(t_abs);
+    if (c % 16 == 0) {
+      // Only buses that can be within range (bus half-diagonal < 6.3 m).
+      buses = scene.buses_at(t_abs);
+      const Eigen::Vector2d here = bp.pos_enu_m.head<2>();
+      buses.erase(std::remove_if(buses.begin(), buses.end(),
+                                 [&](const ConvexPrism& b) {
+                                   const Eigen::Vector2d centre = 0.25 * (b.footprint[0] + b.footprint[1] + b.footprint[2] + b.footprint[3]);
+                                   return (centre - here).norm() > model.max_range_m + 8.0;
+                                 }),
+                  buses.end());
+    }
     const Eigen::Matrix3d r_el = bp.q_enu_body.toRotationMatrix() * r_bl;
     const Eigen::Vector3d origin = bp.pos_enu_m + bp.q_enu_body * rig.lidar_in_body_m;
     // The head spins clockwise seen from above at rate_hz.

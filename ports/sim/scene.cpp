@@ -13,6 +13,7 @@ void Scene::build_index(double cell_m) {
   Eigen::Vector2d lo(0, 0), hi(1, 1);
   bool first = true;
   max_height_m_ = kBusHeight_m;
+  for (ConvexPrism& p : statics) p.cache_planes();
   for (const ConvexPrism& p : statics) {
     Eigen::Vector2d a, b;
     footprint_bounds(p, &a, &b);
@@ -78,6 +79,7 @@ std::vector<ConvexPrism> Scene::buses_at(double t_s) const {
     p.kind = ObjectKind::kBus;
     p.reflective = true;
     p.id = bus_id_base() + static_cast<int>(k);
+    p.cache_planes();
     out.push_back(std::move(p));
   }
   return out;

@@ -37,18 +37,27 @@ class SimRng {
     return lo + static_cast<int>(gen_() % span);
   }
   bool bernoulli(double p) { return uniform01() < p; }
-  /// Standard normal by Box-Muller (one value per call; the pair is not cached
-  /// so the stream position depends only on the number of calls).
+  /// Standard normal by Box-Muller; the second value of each pair is kept
+  /// for the next call (the sequence still depends only on the call order).
   double normal() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
     double u1 = uniform01();
     if (u1 < 1e-300) u1 = 1e-300;
     const double u2 = uniform01();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    spare_ = r * std::sin(6.283185307179586 * u2);
+    has_spare_ = true;
+    return r * std::cos(6.283185307179586 * u2);
   }
   double normal(double mean, double sigma) { return mean + sigma * normal(); }
 
  private:
   std::mt19937_64 gen_;
+  double spare_ = 0.0;
+  bool has_spare_ = false;
 };
 
 }  // namespace skyray::sim
