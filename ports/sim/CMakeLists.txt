@@ -12,6 +12,7 @@ add_library(skyray_sim STATIC
   city_builder.cpp
   lidar_model.cpp
   lidar_sim.cpp
+  velodyne_pcap_writer.cpp
   signal_path.cpp
   pose_sensors.cpp
   gnss_sim.cpp

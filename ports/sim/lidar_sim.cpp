@@ -27,7 +27,8 @@ float base_intensity(ObjectKind k) {
 }  // namespace
 
 std::vector<LidarPoint> simulate_lidar_frame(const Scene& scene, const VehicleRig& rig, const LidarModel& model,
-                                             const LidarFrameSpec& spec, QueryScratch* scratch) {
+                                             const LidarFrameSpec& spec, QueryScratch* scratch,
+                                             LidarRawSweep* raw) {
   SimRng rng(spec.seed, Stream::kLidar, spec.index);
   const double seq_s = model.sequence_us * 1e-6;
   const int n_col = static_cast<int>(std::floor(1.0 / (model.rate_hz * seq_s)));
@@ -48,10 +49,24 @@ std::vector<LidarPoint> simulate_lidar_frame(const Scene& scene, const VehicleRi
     sin_el[static_cast<std::size_t>(i)] = std::sin(e);
   }
 
+  // The head keeps turning between the lasers of one sequence (HDL-32E: 31 x
+  // 1.152 us = 0.13 deg): per-laser azimuth offsets, applied as rotations.
+  std::vector<double> cos_d(static_cast<std::size_t>(n_laser)), sin_d(static_cast<std::size_t>(n_laser));
+  for (int i = 0; i < n_laser; ++i) {
+    const double d = -two_pi * model.rate_hz * i * model.firing_us * 1e-6;
+    cos_d[static_cast<std::size_t>(i)] = std::cos(d);
+    sin_d[static_cast<std::size_t>(i)] = std::sin(d);
+  }
   std::vector<LidarPoint> pts;
   pts.reserve(static_cast<std::size_t>(n_col * n_laser));
   std::vector<ConvexPrism> buses;
   const Eigen::Matrix3d r_bl = rig.q_body_lidar.toRotationMatrix();
+  if (raw != nullptr) {
+    *raw = LidarRawSweep{};
+    raw->n_laser = n_laser;
+    raw->distance_2mm.assign(static_cast<std::size_t>(n_col * n_laser), 0);
+    raw->intensity.assign(static_cast<std::size_t>(n_col * n_laser), 0);
+  }
   for (int c = 0; c < n_col; ++c) {
     const double t_col = c * seq_s;
     const double t_abs = spec.t_start_s + t_col;
@@ -73,10 +88,18 @@ std::vector<LidarPoint> simulate_lidar_frame(const Scene& scene, const VehicleRi
     // The head spins clockwise seen from above at rate_hz.
     const double az = -two_pi * model.rate_hz * t_abs;
     const double ca = std::cos(az), sa = std::sin(az);
+    if (raw != nullptr) {
+      // Velodyne azimuth grows clockwise from the forward axis: -az.
+      double az_vel_deg = std::fmod(-az * 180.0 / 3.141592653589793, 360.0);
+      if (az_vel_deg < 0) az_vel_deg += 360.0;
+      raw->column_t_s.push_back(t_abs);
+      raw->column_azimuth_deg.push_back(az_vel_deg);
+    }
     for (int i = 0; i < n_laser; ++i) {
       const auto ui = static_cast<std::size_t>(i);
       if (spec.noise && rng.bernoulli(model.dropout)) continue;
-      const Eigen::Vector3d dir_l(cos_el[ui] * ca, cos_el[ui] * sa, sin_el[ui]);
+      const double cai = ca * cos_d[ui] - sa * sin_d[ui], sai = sa * cos_d[ui] + ca * sin_d[ui];
+      const Eigen::Vector3d dir_l(cos_el[ui] * cai, cos_el[ui] * sai, sin_el[ui]);
       const Eigen::Vector3d dir_e = r_el * dir_l;
       RayHit hit;
       if (!scene.first_hit(origin, dir_e, model.max_range_m, buses, scratch, &hit)) continue;
@@ -92,6 +115,11 @@ std::vector<LidarPoint> simulate_lidar_frame(const Scene& scene, const VehicleRi
       lp.ring = ring[ui];
       lp.time_s = static_cast<float>(t_col + i * model.firing_us * 1e-6);
       pts.push_back(lp);
+      if (raw != nullptr && r < 131.0) {
+        const auto k = static_cast<std::size_t>(c * n_laser + i);
+        raw->distance_2mm[k] = static_cast<std::uint16_t>(std::lround(r / 0.002));
+        raw->intensity[k] = static_cast<std::uint8_t>(std::clamp(lp.intensity, 0.0f, 255.0f));
+      }
     }
   }
   return pts;

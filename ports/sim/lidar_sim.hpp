@@ -27,9 +27,21 @@ struct LidarFrameSpec {
   bool noise = true;
 };
 
-/// One 360-degree sweep starting at spec.t_start_s.
+/// Raw firings of a sweep in sensor order, for the Velodyne pcap writer:
+/// column c, laser id i at [c * n_laser + i]; distance 0 = no return.
+struct LidarRawSweep {
+  int n_laser = 0;
+  std::vector<double> column_t_s;          ///< drive time of each firing sequence
+  std::vector<double> column_azimuth_deg;  ///< Velodyne azimuth (clockwise from the sensor's forward axis)
+  std::vector<std::uint16_t> distance_2mm; ///< Velodyne units (2 mm, protocols.md 2.1)
+  std::vector<std::uint8_t> intensity;
+};
+
+/// One 360-degree sweep starting at spec.t_start_s; raw (optional) receives
+/// the same returns as firings.
 std::vector<LidarPoint> simulate_lidar_frame(const Scene& scene, const VehicleRig& rig, const LidarModel& model,
-                                             const LidarFrameSpec& spec, QueryScratch* scratch);
+                                             const LidarFrameSpec& spec, QueryScratch* scratch,
+                                             LidarRawSweep* raw = nullptr);
 
 /// PCD v0.7, DATA binary, fields x y z intensity (F4) ring (U2) time (F4).
 bool write_pcd_binary(const std::string& path, const std::vector<LidarPoint>& pts);

@@ -2,6 +2,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +17,7 @@
 #include "ports/sim/lidar_sim.hpp"
 #include "ports/sim/pose_sensors.hpp"
 #include "ports/sim/rinex_obs_writer.hpp"
+#include "ports/sim/velodyne_pcap_writer.hpp"
 
 #ifndef SKYRAY_SIM_DEFAULT_SHARED_DATA
 #define SKYRAY_SIM_DEFAULT_SHARED_DATA "../shared/data"
@@ -114,7 +117,10 @@ bool write_dataset_yaml(const std::string& path, const SimOptions& opt, const Ge
     for (std::size_t i = 0; i < nav_names.size(); ++i) std::fprintf(f, "%sgnss/%s", i ? ", " : "", nav_names[i].c_str());
     std::fprintf(f, "]\n");
   }
-  if (opt.lidar) std::fprintf(f, "lidar:\n  frames: lidar/frames.csv\n");
+  if (opt.lidar) {
+    std::fprintf(f, "lidar:\n  frames: lidar/frames.csv\n");
+    if (opt.pcap) std::fprintf(f, "  # the same scans as Velodyne packets: pcap: lidar/drive.pcap, model: %s\n", opt.lidar_model.c_str());
+  }
   std::fprintf(f, "attitude: ahrs/attitude.csv\n");
   std::fprintf(f, "odometry: odom/poses.tum\n");
   const Eigen::Quaterniond& q = rig.q_body_lidar;
@@ -135,16 +141,34 @@ bool simulate_lidar(const Scene& scene, const VehicleRig& rig, const LidarModel&
   std::vector<long long> counts(static_cast<std::size_t>(n), 0);
   std::atomic<int> next{0};
   std::atomic<bool> failed{false};
+  VelodynePcapWriter pcap;
+  if (opt.pcap && !pcap.open((dir / "drive.pcap").string(), model, t0_gpst_s)) {
+    *err = "cannot write " + (dir / "drive.pcap").string();
+    return false;
+  }
+  // The pcap is one time-ordered stream: frames are handed over in order.
+  std::mutex pcap_mutex;
+  std::condition_variable pcap_cv;
+  int pcap_next = 0;
   auto worker = [&]() {
     QueryScratch scratch;
     scene.make_scratch(&scratch);
-    for (int k = next++; k < n && !failed; k = next++) {
+    LidarRawSweep raw;
+    for (int k = next++; k < n; k = next++) {
       LidarFrameSpec spec;
       spec.t_start_s = k / model.rate_hz;
       spec.seed = opt.seed;
       spec.index = static_cast<std::uint64_t>(k);
       spec.noise = opt.noise;
-      const std::vector<LidarPoint> pts = simulate_lidar_frame(scene, rig, model, spec, &scratch);
+      const std::vector<LidarPoint> pts =
+          simulate_lidar_frame(scene, rig, model, spec, &scratch, opt.pcap ? &raw : nullptr);
+      if (opt.pcap) {
+        std::unique_lock<std::mutex> lock(pcap_mutex);
+        pcap_cv.wait(lock, [&] { return pcap_next == k; });
+        if (!failed && !pcap.add_sweep(raw)) failed = true;
+        ++pcap_next;
+        pcap_cv.notify_all();
+      }
       char name[32];
       std::snprintf(name, sizeof name, "%06d.pcd", k);
       if (!write_pcd_binary((dir / "frames" / name).string(), pts)) failed = true;
@@ -154,6 +178,10 @@ bool simulate_lidar(const Scene& scene, const VehicleRig& rig, const LidarModel&
   std::vector<std::thread> pool;
   for (int i = 0; i < std::max(1, opt.threads); ++i) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
+  if (opt.pcap) {
+    if (!pcap.close()) failed = true;
+    summary->pcap_packets = pcap.packets();
+  }
   if (failed) {
     *err = "cannot write PCD frames in " + (dir / "frames").string();
     return false;
@@ -300,11 +328,11 @@ std::string format_summary(const SimSummary& s) {
   const double low_share = s.tracked_low > 0 ? 100.0 * static_cast<double>(s.tracked_low_nlos) / static_cast<double>(s.tracked_low) : 0.0;
   const double nlos_share = s.tracked > 0 ? 100.0 * static_cast<double>(s.tracked - s.tracked_los) / static_cast<double>(s.tracked) : 0.0;
   std::snprintf(buf, sizeof buf,
-                "lidar_frames %d\nlidar_points %lld\ngnss_epochs %d\nsat_epochs_visible %lld\n"
+                "lidar_frames %d\nlidar_points %lld\npcap_packets %lld\ngnss_epochs %d\nsat_epochs_visible %lld\n"
                 "tracked %lld\ntracked_los %lld\ntracked_reflected %lld\ntracked_diffracted %lld\n"
                 "not_tracked_blocked %lld\nnlos_share_pct %.1f\ntracked_below_30deg %lld\n"
                 "nlos_share_below_30deg_pct %.1f\nmean_nlos_delay_m %.2f\nwall_time_s %.1f\n",
-                s.lidar_frames, s.lidar_points, s.gnss_epochs, s.sat_epochs_visible, s.tracked, s.tracked_los,
+                s.lidar_frames, s.lidar_points, s.pcap_packets, s.gnss_epochs, s.sat_epochs_visible, s.tracked, s.tracked_los,
                 s.tracked_reflected, s.tracked_diffracted, s.not_tracked_blocked, nlos_share, s.tracked_low, low_share,
                 s.mean_nlos_delay_m, s.seconds);
   return buf;
