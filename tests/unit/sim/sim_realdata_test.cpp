@@ -11,7 +11,10 @@
 #include <sstream>
 
 #include "core/time/gnss_time.hpp"
+#include "ports/dataset/dataset_config.hpp"
+#include "ports/io/track_readers.hpp"
 #include "ports/rinex/rinex_nav_reader.hpp"
+#include "ports/rinex/rinex_obs_reader.hpp"
 #include "ports/sim/city_builder.hpp"
 #include "ports/sim/gnss_sim.hpp"
 #include "ports/sim/rtklib_check.hpp"
@@ -151,6 +154,50 @@ TEST(SimRealData, GnssOutputIsDeterministic) {
   EXPECT_NE(a.at("gnss/obs.rnx"), c.at("gnss/obs.rnx"));
   EXPECT_NE(a.at("truth/nlos.csv"), c.at("truth/nlos.csv"));
   fs::remove_all(base);
+}
+
+// The folder must load with the project's own readers: strict dataset.yaml,
+// RINEX obs (one epoch per second, as many signals as nlos.csv rows), truth.
+TEST(SimRealData, DatasetLoadsWithProjectReaders) {
+  const fs::path out = fs::temp_directory_path() / "skyray_sim_load";
+  fs::remove_all(out);
+  SimOptions o = gnss_only("medium", 10.0, true, out);
+  o.lidar = true;
+  o.pcap = true;
+  o.lidar_model = "VLP-16";
+  SimSummary s;
+  std::string err;
+  ASSERT_TRUE(run_sim(o, &s, &err)) << err;
+  ports::DatasetConfig cfg;
+  ports::ParseError perr;
+  ASSERT_TRUE(ports::load_dataset_config(out.string(), true, &cfg, &perr)) << perr.to_string();
+  EXPECT_TRUE(cfg.warnings.empty());
+  for (const std::string& f : {cfg.gnss_obs, cfg.lidar_frames, cfg.attitude, cfg.odometry, cfg.truth, cfg.nlos_truth})
+    EXPECT_TRUE(fs::exists(f)) << f;
+  EXPECT_EQ(cfg.gnss_nav.size(), 6u);
+  EXPECT_NEAR(cfg.extrinsics.antenna_in_body_m[2], 1.40, 1e-9);
+  EXPECT_TRUE(fs::exists(out / "lidar/drive.pcap"));
+
+  ports::RinexObsReader reader;
+  ASSERT_TRUE(reader.open(cfg.gnss_obs, &perr)) << perr.to_string();
+  std::ifstream nlos(cfg.nlos_truth);
+  std::string line;
+  std::getline(nlos, line);
+  std::map<long, int> rows_per_second;
+  while (std::getline(nlos, line)) ++rows_per_second[std::lround(std::stod(line.substr(0, line.find(','))))];
+  static ObsEpoch ep;  // large (kMaxObsPerEpoch satellites)
+  int epochs = 0;
+  while (reader.next(&ep, &perr)) {
+    EXPECT_EQ(ep.n, rows_per_second[std::lround(ep.time.to_seconds())]);
+    EXPECT_GT(ep.n, 4);
+    ++epochs;
+  }
+  EXPECT_FALSE(perr.set) << perr.to_string();
+  EXPECT_EQ(epochs, 11);
+  std::vector<ports::TrackPoint> truth;
+  ASSERT_TRUE(ports::read_truth_csv(cfg.truth, 0, &truth, &perr)) << perr.to_string();
+  EXPECT_EQ(truth.size(), 101u);
+  fs::remove_all(out);
 }
 
 }  // namespace
