@@ -104,8 +104,8 @@ bool write_objects_csv(const std::string& path, const Scene& scene) {
   return std::fclose(f) == 0;
 }
 
-bool write_dataset_yaml(const std::string& path, const SimOptions& opt, const Geodetic& origin,
-                        const std::vector<std::string>& nav_names, const VehicleRig& rig) {
+bool write_dataset_yaml(const std::string& path, const SimOptions& opt, const std::string& lidar_name,
+                        const Geodetic& origin, const std::vector<std::string>& nav_names, const VehicleRig& rig) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) return false;
   std::fprintf(f, "format: skyray-dataset/1\n");
@@ -119,7 +119,7 @@ bool write_dataset_yaml(const std::string& path, const SimOptions& opt, const Ge
   }
   if (opt.lidar) {
     std::fprintf(f, "lidar:\n  frames: lidar/frames.csv\n");
-    if (opt.pcap) std::fprintf(f, "  # the same scans as Velodyne packets: pcap: lidar/drive.pcap, model: %s\n", opt.lidar_model.c_str());
+    if (opt.pcap) std::fprintf(f, "  # the same scans as Velodyne packets: pcap: lidar/drive.pcap, model: %s\n", lidar_name.c_str());
   }
   std::fprintf(f, "attitude: ahrs/attitude.csv\n");
   std::fprintf(f, "odometry: odom/poses.tum\n");
@@ -315,7 +315,7 @@ bool run_sim(const SimOptions& opt, SimSummary* summary, std::string* err) {
     const long long n_nlos = summary->tracked_reflected + summary->tracked_diffracted;
     summary->mean_nlos_delay_m = n_nlos > 0 ? delay_sum / static_cast<double>(n_nlos) : 0.0;
   }
-  if (!write_dataset_yaml((out / "dataset.yaml").string(), opt, origin, nav_names, rig)) {
+  if (!write_dataset_yaml((out / "dataset.yaml").string(), opt, model.name, origin, nav_names, rig)) {
     *err = (out / "dataset.yaml").string() + ": cannot write";
     return false;
   }
