@@ -1,0 +1,5 @@
+find_package(benchmark REQUIRED)
+add_executable(bench_sim sim_bench.cpp)
+target_link_libraries(bench_sim PRIVATE skyray_sim benchmark::benchmark)
+target_include_directories(bench_sim PRIVATE ${PROJECT_SOURCE_DIR})
+skyray_target_options(bench_sim)
