@@ -31,7 +31,11 @@ std::vector<LidarPoint> simulate_lidar_frame(const Scene& scene, const VehicleRi
                                              LidarRawSweep* raw) {
   SimRng rng(spec.seed, Stream::kLidar, spec.index);
   const double seq_s = model.sequence_us * 1e-6;
-  const int n_col = static_cast<int>(std::floor(1.0 / (model.rate_hz * seq_s)));
+  // The sensor fires on one continuous grid of sequences (global index g at
+  // g * seq_s); this sweep holds the sequences inside [t_start, t_start + 1/rate).
+  const auto g_begin = static_cast<long long>(std::ceil(spec.t_start_s / seq_s - 1e-9));
+  const auto g_end = static_cast<long long>(std::ceil((spec.t_start_s + 1.0 / model.rate_hz) / seq_s - 1e-9));
+  const int n_col = static_cast<int>(g_end - g_begin);
   const int n_laser = static_cast<int>(model.elevation_deg.size());
   const double two_pi = 6.283185307179586;
   // Ring = rank of the elevation.
@@ -68,8 +72,8 @@ std::vector<LidarPoint> simulate_lidar_frame(const Scene& scene, const VehicleRi
     raw->intensity.assign(static_cast<std::size_t>(n_col * n_laser), 0);
   }
   for (int c = 0; c < n_col; ++c) {
-    const double t_col = c * seq_s;
-    const double t_abs = spec.t_start_s + t_col;
+    const double t_abs = static_cast<double>(g_begin + c) * seq_s;
+    const double t_col = t_abs - spec.t_start_s;
     // Buses move < 1 cm in 16 sequences (0.74 ms): refresh them that often.
     const BodyPose bp = scene.ego.pose(t_abs);
     if (c % 16 == 0) {

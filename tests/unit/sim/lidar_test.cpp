@@ -116,7 +116,11 @@ TEST(LidarSim, NoiseFreePointsLieOnSceneSurfacesInEnu) {
     }
     double best = 1e9;
     for (const ConvexPrism& o : scene.statics) best = std::min(best, outside_m(o, enu));
-    for (const ConvexPrism& o : scene.buses_at(spec.t_start_s + std::floor(p.time / (16 * 46.08e-6)) * 16 * 46.08e-6))
+    // Buses stand still for 16 sequences of the sensor's global firing grid.
+    const double seq = model.sequence_us * 1e-6;
+    const double g_begin = std::ceil(spec.t_start_s / seq - 1e-9);
+    const double c = std::floor((spec.t_start_s + p.time) / seq + 1e-6) - g_begin;
+    for (const ConvexPrism& o : scene.buses_at((g_begin + 16.0 * std::floor(c / 16.0)) * seq))
       best = std::min(best, outside_m(o, enu));
     if (best < tol) ++objects;
     else ++bad;

@@ -10,6 +10,8 @@
 #include <iterator>
 #include <vector>
 
+#include "hal/velodyne/data_packet_decoder.hpp"
+#include "hal/velodyne/laser_calibration.hpp"
 #include "ports/sim/city_builder.hpp"
 #include "ports/sim/lidar_sim.hpp"
 #include "ports/sim/velodyne_pcap_writer.hpp"
@@ -118,6 +120,65 @@ void check_model(const LidarModel& model, unsigned product_id) {
     // 1 mm range rounding + 0.005 deg azimuth rounding.
     ASSERT_LT((p - q).norm(), 0.0011 + d.range_m * 9e-5) << model.name << " firing " << k;
   }
+}
+
+// Cross-check with the project's own HAL decoder (written independently from
+// docs/protocols.md): its points must be the PCD points of the same sweep.
+void check_with_hal(const LidarModel& model, hal::VelodyneModel hal_model, const hal::LaserCalibration& calib) {
+  PresetParams preset;
+  ASSERT_TRUE(preset_by_name("deep", &preset));
+  const Scene scene = build_city(preset, 4, 10.0);
+  QueryScratch scratch;
+  scene.make_scratch(&scratch);
+  const fs::path file = fs::temp_directory_path() / ("skyray_sim_hal_" + model.name + ".pcap");
+  VelodynePcapWriter w;
+  ASSERT_TRUE(w.open(file.string(), model, 1275188580.0));
+  std::vector<LidarPoint> pts;
+  for (int k = 0; k < 2; ++k) {
+    LidarFrameSpec spec;
+    spec.t_start_s = 3.0 + 0.1 * k;
+    spec.seed = 4;
+    spec.index = static_cast<std::uint64_t>(k);
+    spec.noise = false;
+    LidarRawSweep raw;
+    const std::vector<LidarPoint> p = simulate_lidar_frame(scene, VehicleRig::standard(), model, spec, &scratch, &raw);
+    if (k == 0) pts = p;
+    ASSERT_TRUE(w.add_sweep(raw));
+  }
+  ASSERT_TRUE(w.close());
+  std::ifstream in(file, std::ios::binary);
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  fs::remove(file);
+
+  hal::LaserTable table;
+  ASSERT_EQ(hal::build_laser_table(hal_model, calib, table), Status::kOk);
+  hal::VelodyneDataDecoder dec;
+  ASSERT_EQ(dec.init(table, hal::VelodyneDecoderConfig{}), Status::kOk);
+  static hal::VelodyneDataPacket pkt;
+  std::size_t next = 0;
+  double worst = 0.0;
+  for (std::size_t off = 24; off + 16 + 1248 <= bytes.size() && next < pts.size(); off += 16 + 1248) {
+    ASSERT_EQ(dec.decode(bytes.data() + off + 16 + 42, 1206, pkt), Status::kOk);
+    for (std::size_t i = 0; i < pkt.num_points && next < pts.size(); ++i, ++next) {
+      const hal::VelodynePoint& h = pkt.points[i];
+      const Eigen::Vector3d a(h.x_m, h.y_m, h.z_m), b(pts[next].x_m, pts[next].y_m, pts[next].z_m);
+      EXPECT_EQ(h.ring, pts[next].ring);
+      worst = std::max(worst, (a - b).norm() / std::max(1.0, b.norm()));
+      // 1 mm range rounding, plus the azimuth the decoder interpolates from
+      // 0.01-deg block azimuths: +-0.005 deg at each end of a 0.4 deg VLP-16
+      // block step makes the rate 2.5 % uncertain, up to ~0.025 deg late in a block.
+      ASSERT_LT((a - b).norm(), 0.002 + b.norm() * 5e-4) << model.name << " point " << next;
+    }
+  }
+  EXPECT_EQ(next, pts.size());
+  std::printf("%s: %zu points, worst error %.2e x range\n", model.name.c_str(), next, worst);
+}
+
+TEST(VelodynePcap, ProjectHalDecoderReadsHdl32ePackets) {
+  check_with_hal(hdl32e_model(), hal::VelodyneModel::kHdl32e, hal::default_hdl32e_calibration());
+}
+TEST(VelodynePcap, ProjectHalDecoderReadsVlp16Packets) {
+  check_with_hal(vlp16_model(), hal::VelodyneModel::kVlp16, hal::default_vlp16_calibration());
 }
 
 TEST(VelodynePcap, Hdl32eDecodesToThePcdPoints) { check_model(hdl32e_model(), 0x21); }
