@@ -5,15 +5,29 @@ add_library(skyray_ports STATIC
   rinex/rinex_nav_reader.cpp
   rinex/rinex_obs_reader.cpp
 )
-target_link_libraries(skyray_ports PUBLIC skyray_core)
+target_link_libraries(skyray_ports PUBLIC skyray_core skyray_hal)
 skyray_target_options(skyray_ports)
-find_package(yaml-cpp REQUIRED)
-target_sources(skyray_ports PRIVATE io/solution_writer.cpp io/track_readers.cpp io/error_stats.cpp io/kml_writer.cpp dataset/dataset_config.cpp)
-target_link_libraries(skyray_ports PUBLIC yaml-cpp)
+target_sources(skyray_ports PRIVATE io/solution_writer.cpp io/track_readers.cpp io/error_stats.cpp io/kml_writer.cpp io/nmea_output.cpp)
+
+# dataset.yaml loader: yaml-cpp on the host (a well-kept parser beats a hand-written one);
+# cross builds for the ECU test targets have no yaml-cpp and leave it out.
+find_package(yaml-cpp QUIET)
+if(yaml-cpp_FOUND)
+  add_library(skyray_dataset STATIC dataset/dataset_config.cpp)
+  target_link_libraries(skyray_dataset PUBLIC skyray_ports yaml-cpp)
+  skyray_target_options(skyray_dataset)
+elseif(NOT CMAKE_CROSSCOMPILING)
+  message(FATAL_ERROR "yaml-cpp not found: ./skyray.sh installs libyaml-cpp-dev")
+endif()
 target_include_directories(skyray_ports PUBLIC ${PROJECT_SOURCE_DIR})
 
-add_executable(skyray cli/main.cpp cli/spp_command.cpp)
-target_link_libraries(skyray PRIVATE skyray_ports)
+# Every ports/cli/*.cpp is part of the CLI; commands register themselves.
+file(GLOB SKYRAY_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(skyray ${SKYRAY_CLI_SOURCES})
+target_link_libraries(skyray PRIVATE skyray_ports skyray_hal)
+if(TARGET skyray_dataset)
+  target_link_libraries(skyray PRIVATE skyray_dataset)
+endif()
 skyray_target_options(skyray)
 set_target_properties(skyray PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 add_subdirectory(sim)

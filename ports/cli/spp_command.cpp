@@ -1,5 +1,5 @@
 // skyray spp: single point positioning over a RINEX observation file.
-#include "ports/cli/spp_command.hpp"
+#include "ports/cli/command_registry.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -14,6 +14,7 @@
 #include "ports/common/fixed_fields.hpp"
 #include "ports/io/error_stats.hpp"
 #include "ports/io/kml_writer.hpp"
+#include "ports/io/nmea_output.hpp"
 #include "ports/io/solution_writer.hpp"
 #include "ports/io/track_readers.hpp"
 #include "ports/rinex/rinex_nav_reader.hpp"
@@ -27,7 +28,7 @@ int usage(const char* msg) {
   std::fprintf(stderr,
                "usage: skyray spp <obs.rnx> <nav>... [--systems G,C,E,R,J] [--mask-deg 15]\n"
                "                  [--weighting rtklib|gogps] [--gate rtklib|none] [--fde N]\n"
-               "                  [--bds-klobuchar] [--pos out.pos] [--kml out.kml] [--nmea out.nmea]\n"
+               "                  [--bds-klobuchar] [--pos out.pos] [--kml out.kml] [--nmea out.nmea] [--ecef out.csv]\n"
                "                  [--truth truth.csv | --truth-ecef x,y,z]\n"
                "                  [--reference-pos rtklib.pos] --out solution.csv\n");
   return 2;
@@ -58,7 +59,7 @@ void print_stats_row(const char* name, const ports::ErrorStats& s, int solved, i
 
 int run_spp(int argc, char** argv) {
   std::vector<std::string> positional;
-  std::string out_path, pos_path, kml_path, truth_path, ref_pos_path, truth_ecef;
+  std::string out_path, pos_path, kml_path, nmea_path, ecef_path, truth_path, ref_pos_path, truth_ecef;
   SppOptions opt;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -77,6 +78,14 @@ int run_spp(int argc, char** argv) {
       const char* v = value("--pos");
       if (!v) return usage(nullptr);
       pos_path = v;
+    } else if (a == "--ecef") {
+      const char* v = value("--ecef");
+      if (!v) return usage(nullptr);
+      ecef_path = v;
+    } else if (a == "--nmea") {
+      const char* v = value("--nmea");
+      if (!v) return usage(nullptr);
+      nmea_path = v;
     } else if (a == "--kml") {
       const char* v = value("--kml");
       if (!v) return usage(nullptr);
@@ -158,10 +167,25 @@ int run_spp(int argc, char** argv) {
     return 2;
   }
 
+  ports::NmeaFileWriter nmea;
+  if (!nmea_path.empty() && !nmea.open(nmea_path)) {
+    std::fprintf(stderr, "skyray spp: %s: cannot write\n", nmea_path.c_str());
+    return 2;
+  }
   ports::KmlWriter kml;
   if (!kml_path.empty() && !kml.open(kml_path, positional[0])) {
     std::fprintf(stderr, "skyray spp: %s: cannot write\n", kml_path.c_str());
     return 2;
+  }
+  // Full-precision ECEF (%.17g round-trips a double): cross-target bit-identity checks.
+  std::FILE* ecef = nullptr;
+  if (!ecef_path.empty()) {
+    ecef = std::fopen(ecef_path.c_str(), "w");
+    if (ecef == nullptr) {
+      std::fprintf(stderr, "skyray spp: %s: cannot write\n", ecef_path.c_str());
+      return 2;
+    }
+    std::fprintf(ecef, "t,x_m,y_m,z_m,status\n");
   }
   const NavView view = nav.view();
   SppSolver solver(opt);
@@ -188,7 +212,11 @@ int run_spp(int argc, char** argv) {
     epoch->n = m;
     solver.solve(*epoch, view, Span<const MeasurementAdjust>(), sol.get());
     csv.write(epoch->time, *sol);
+    if (ecef != nullptr && sol->converged)
+      std::fprintf(ecef, "%.17g,%.17g,%.17g,%.17g,%s\n", sol->time.to_seconds(), sol->pos_ecef_m.x(), sol->pos_ecef_m.y(),
+                   sol->pos_ecef_m.z(), ports::solution_status_name(sol->status));
     pos.write(*sol);
+    nmea.write(*sol);
     if (sol->status == Status::kOk) {
       ++solved;
       const Geodetic g = ecef_to_geodetic(sol->pos_ecef_m);
@@ -202,6 +230,8 @@ int run_spp(int argc, char** argv) {
   csv.close();
   pos.close();
   kml.close();
+  nmea.close();
+  if (ecef != nullptr) std::fclose(ecef);
   std::fprintf(stderr, "skyray spp: %d epochs, %d solved -> %s\n", epochs, solved, out_path.c_str());
   if (epochs == 0) {
     std::fprintf(stderr, "skyray spp: %s: no observation epochs\n", positional[0].c_str());
@@ -283,5 +313,7 @@ int run_spp(int argc, char** argv) {
   }
   return 0;
 }
+
+SKYRAY_REGISTER_COMMAND("spp", "spp <obs.rnx> <nav>... [--systems G,C,E,R,J] [--mask-deg 15] [--weighting rtklib|gogps] [--gate rtklib|none] --out solution.csv", run_spp);
 
 }  // namespace skyray::cli
