@@ -132,3 +132,45 @@ INSTANTIATE_TEST_SUITE_P(RealData, SppVsRtklib, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
 
 }  // namespace
+
+namespace {
+
+// `--weighting gogps --gate none`: every epoch with enough satellites is solved;
+// the others say why (few-sats), and each epoch has exactly one row.
+TEST(SppNoGate, EveryEpochWithEnoughSatellitesIsSolved) {
+  const std::string d = shared_data("hk-tst-2019-m8t-drive");
+  const fs::path tmp = fs::temp_directory_path() / ("skyray_nogate_" + std::to_string(::getpid()));
+  fs::create_directories(tmp);
+  const std::string csv = (tmp / "sol.csv").string();
+  ASSERT_EQ(run(quote(SKYRAY_CLI_PATH) + " spp " + quote(d + "/COM3_190428_124409.obs") + " " + quote(d + "/hksc1180.19n") +
+                " " + quote(d + "/hksc1180.19b") + " --systems G,C --weighting gogps --gate none --out " + quote(csv) +
+                " 2>/dev/null"),
+            0);
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "t,lat_deg,lon_deg,height_m,n_sat,hdop,status");
+  int rows = 0, ok = 0, few = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    const std::string status = line.substr(line.rfind(',') + 1);
+    if (status == "ok") {
+      ++ok;
+    } else {
+      ASSERT_EQ(status, "few-sats") << line;
+      // n_sat column: fewer than the 5 unknowns of a GPS+BDS solution.
+      std::vector<std::string> f;
+      std::stringstream ss(line);
+      std::string x;
+      while (std::getline(ss, x, ',')) f.push_back(x);
+      EXPECT_LT(std::stoi(f[4]), 5) << line;
+      ++few;
+    }
+  }
+  std::printf("gogps/none on the M8T drive: %d rows, %d ok, %d few-sats\n", rows, ok, few);
+  EXPECT_EQ(rows, 1760);
+  EXPECT_GT(ok, 1700);
+  fs::remove_all(tmp);
+}
+
+}  // namespace
