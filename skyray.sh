@@ -118,10 +118,12 @@ bench() {
   install_deps
   configure_build build -DCMAKE_BUILD_TYPE=Release -DSKYRAY_BENCH=ON
   mkdir -p build/bench
-  for b in build/tests/bench/bench_*; do
-    [ -x "$b" ] || continue
-    "$b" --benchmark_out="build/bench/$(basename "$b").json" --benchmark_out_format=json
-  done
+  local b
+  while IFS= read -r b; do
+    log "benchmark $(basename "$b")"
+    SKYRAY_BENCH_SUMMARY="$ROOT/build/bench/summary.json" \
+      "$b" --benchmark_out="build/bench/$(basename "$b").json" --benchmark_out_format=json
+  done < <(find build/tests/bench -type f -name 'bench_*' -perm -u+x | sort)
 }
 
 results() {
