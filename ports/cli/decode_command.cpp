@@ -352,9 +352,12 @@ int decode_velodyne(const std::string& file, const std::vector<std::uint8_t>& by
       if (have_last && q.azimuth_rad + kHalfTurn < last_az) ++frame;
       have_last = true;
       last_az = q.azimuth_rad;
+      // Round to the printed 0.001 deg first, so 359.9996 prints as 0.000, not 360.000.
+      double az_deg = std::round(static_cast<double>(q.azimuth_rad) * 57.29577951308232 * 1000.0) / 1000.0;
+      if (az_deg >= 360.0) az_deg -= 360.0;
       std::fprintf(f, "%ld,%.6f,%.4f,%.4f,%.4f,%u,%u,%.3f\n", frame, t0 + static_cast<double>(q.time_s),
                    static_cast<double>(q.x_m), static_cast<double>(q.y_m), static_cast<double>(q.z_m), q.intensity,
-                   q.ring, static_cast<double>(q.azimuth_rad) * 57.29577951308232);
+                   q.ring, az_deg);
       ++csv.rows;
     }
   }
