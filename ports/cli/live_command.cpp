@@ -218,14 +218,21 @@ int run_live(int argc, char** argv) {
   const std::int64_t end_ns = duration_s > 0.0 ? start_ns + static_cast<std::int64_t>(duration_s * 1e9) : 0;
   const bool file_source = cfg.gnss.kind == ports::PortSpec::Kind::kFile;
   const int gnss_timeout_ms = (lidar || imu) ? 5 : 50;
-  while (g_stop == 0 && !gnss_done) {
+  // Recorded side inputs (file / pcap) are read to their end; live ones stop with the GNSS input.
+  const auto recorded = [](const ports::PortSpec& p) {
+    return p.kind == ports::PortSpec::Kind::kFile || p.kind == ports::PortSpec::Kind::kPcap;
+  };
+  while (g_stop == 0) {
+    if (gnss_done && (lidar_done || !recorded(cfg.lidar)) && (imu_done || !recorded(cfg.imu))) break;
     if (end_ns != 0 && ports::monotonic_ns() >= end_ns) break;
-    const ports::ReadChunk c = gnss->read(buf.data(), buf.size(), gnss_timeout_ms);
-    if (c.status == ports::PortStatus::kOk) decoder->feed(buf.data(), c.size);
-    else if (c.status == ports::PortStatus::kEnd) gnss_done = true;
-    else if (c.status == ports::PortStatus::kError) {
-      std::fprintf(stderr, "skyray live: gnss: %s\n", gnss->error().c_str());
-      return 1;
+    if (!gnss_done) {
+      const ports::ReadChunk c = gnss->read(buf.data(), buf.size(), gnss_timeout_ms);
+      if (c.status == ports::PortStatus::kOk) decoder->feed(buf.data(), c.size);
+      else if (c.status == ports::PortStatus::kEnd) gnss_done = true;
+      else if (c.status == ports::PortStatus::kError) {
+        std::fprintf(stderr, "skyray live: gnss: %s\n", gnss->error().c_str());
+        return 1;
+      }
     }
     // At most 64 datagrams per turn: the GNSS path must not starve behind the LiDAR.
     for (int k = 0; k < 64 && !lidar_done; ++k) {
