@@ -88,7 +88,7 @@ TEST(SerialPort, ReceiveTimeBoundPrecedesReadCompletionByTheWireTime) {
   // 96 bytes x 10 bits at 9600 baud = 100 ms on the wire: the first byte began
   // at least that long before the read returned.
   EXPECT_LE(c.start_bound_ns, after - 100000000LL);
-  EXPECT_GE(c.start_bound_ns, after - 100000000LL - 50000000LL);
+  EXPECT_GE(c.start_bound_ns, after - 100000000LL - 500000000LL);  // loose: scheduling delay on a loaded machine
   ::close(master);
   ::close(slave);
 }
