@@ -132,9 +132,9 @@ TEST(DecodeUbx, CorruptFrameIsExitTwoWithItsByteOffset) {
   std::size_t p = 0;
   for (int k = 0; k < 4; ++k) {
     ASSERT_EQ(static_cast<unsigned char>(bytes[p]), 0xB5u);
-    p += 8 + (static_cast<unsigned char>(bytes[p + 4]) | (static_cast<unsigned char>(bytes[p + 5]) << 8));
+    p += 8 + static_cast<std::size_t>(static_cast<unsigned char>(bytes[p + 4]) | (static_cast<unsigned char>(bytes[p + 5]) << 8));
   }
-  const std::size_t len = static_cast<unsigned char>(bytes[p + 4]) | (static_cast<unsigned char>(bytes[p + 5]) << 8);
+  const std::size_t len = static_cast<std::size_t>(static_cast<unsigned char>(bytes[p + 4]) | (static_cast<unsigned char>(bytes[p + 5]) << 8));
   bytes[p + 30] = static_cast<char>(bytes[p + 30] ^ 0x40);
   const auto bad = temp_path("corrupt.ubx");
   std::ofstream(bad, std::ios::binary) << bytes;
@@ -208,16 +208,16 @@ TEST(DecodeXsens, GoldenPacketsMatchMtManager) {
     }
     // MT Manager prints the orientation quaternion first (DeltaQ also has q0..q3, later).
     if (decoded[i].find("(Quaternion") != std::string::npos && std::regex_search(decoded[i], m, quat)) {
-      for (int k = 0; k < 4; ++k) EXPECT_NEAR(std::stod(row[2 + static_cast<std::size_t>(k)]), std::stod(m[k + 1]), 1e-7) << i;
+      for (int k = 0; k < 4; ++k) EXPECT_NEAR(std::stod(row[2 + static_cast<std::size_t>(k)]), std::stod(m[static_cast<std::size_t>(k) + 1]), 1e-7) << i;
       ++checked;
     } else {
       EXPECT_EQ(row[2], "") << i;
     }
     if (std::regex_search(decoded[i], m, acc)) {
-      for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::stod(row[6 + static_cast<std::size_t>(k)]), std::stod(m[k + 1]), 1e-6) << i;
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::stod(row[6 + static_cast<std::size_t>(k)]), std::stod(m[static_cast<std::size_t>(k) + 1]), 1e-6) << i;
     }
     if (std::regex_search(decoded[i], m, gyr)) {
-      for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::stod(row[9 + static_cast<std::size_t>(k)]), std::stod(m[k + 1]), 1e-7) << i;
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::stod(row[9 + static_cast<std::size_t>(k)]), std::stod(m[static_cast<std::size_t>(k) + 1]), 1e-7) << i;
     }
   }
   EXPECT_GE(checked, 1);
