@@ -225,6 +225,48 @@ TEST(LiveSerial, PtyInputGivesTheReplayNmea) {
   ::close(slave);
 }
 
+TEST(LiveSerial, NmeaOutToASerialPortGivesTheReplayNmea) {
+  const std::string& want = replay_nmea();
+  ASSERT_FALSE(want.empty());
+  int in_m = -1, in_s = -1, out_m = -1, out_s = -1;
+  char in_name[128], out_name[128];
+  ASSERT_EQ(openpty(&in_m, &in_s, in_name, nullptr, nullptr), 0);
+  ASSERT_EQ(openpty(&out_m, &out_s, out_name, nullptr, nullptr), 0);
+  for (int fd : {in_s, out_s}) {
+    termios tio{};
+    tcgetattr(fd, &tio);
+    cfmakeraw(&tio);
+    tcsetattr(fd, TCSANOW, &tio);
+  }
+  fcntl(out_m, F_SETFL, fcntl(out_m, F_GETFL) | O_NONBLOCK);
+  const fs::path d = work_dir();
+  write_text(d / "ser.yaml", std::string("gnss:\n  port: serial\n  device: ") + in_name + "\nnmea:\n  port: serial\n  device: " +
+                                 out_name + "\n  baud: 38400\nspp:\n  systems: G\n");
+  const Child c = spawn_live(d / "ser.yaml");
+  usleep(200000);
+  std::string got;
+  char buf[4096];
+  const auto drain = [&] {
+    ssize_t n;
+    while ((n = ::read(out_m, buf, sizeof buf)) > 0) got.append(buf, static_cast<std::size_t>(n));
+  };
+  const auto& bytes = stream().bytes;
+  for (std::size_t p = 0; p < bytes.size(); p += 256) {
+    const std::size_t n = std::min<std::size_t>(256, bytes.size() - p);
+    ASSERT_EQ(::write(in_m, bytes.data() + p, n), static_cast<ssize_t>(n));
+    usleep(500);
+    drain();
+  }
+  for (int i = 0; i < 2000 && got.size() < want.size(); ++i) {
+    usleep(10000);
+    drain();
+  }
+  kill(c.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(c, 10.0), 0) << read_text(c.err);
+  EXPECT_EQ(got, want);  // raw output: no LF -> CR LF translation by the tty layer
+  for (int fd : {in_m, in_s, out_m, out_s}) ::close(fd);
+}
+
 bool port_in_use(std::uint16_t port) {
   const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
   sockaddr_in sa{};

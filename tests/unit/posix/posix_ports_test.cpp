@@ -111,6 +111,41 @@ TEST(SerialPort, HangUpIsDetectedAndReopenIsRetried) {
   EXPECT_FALSE(port.error().empty());
 }
 
+TEST(SerialPort, ReconnectsWhenTheDeviceComesBack) {
+  // The device path is a symlink, as udev's /dev/serial/by-id names are: the
+  // first pty goes away, the link is pointed at a second one, and the port
+  // must find it by reopening the same path.
+  const fs::path link = fs::temp_directory_path() / ("skyray_tty_" + std::to_string(::getpid()));
+  int m1 = -1, s1 = -1, m2 = -1, s2 = -1;
+  char n1[128], n2[128];
+  ASSERT_EQ(openpty(&m1, &s1, n1, nullptr, nullptr), 0);
+  fs::remove(link);
+  fs::create_symlink(n1, link);
+  SerialPort port(SerialConfig{link.string(), 115200, 20});
+  ASSERT_TRUE(port.open());
+  ASSERT_EQ(::write(m1, "A", 1), 1);
+  EXPECT_EQ(read_all(port, 1), std::vector<std::uint8_t>{'A'});
+  ::close(s1);
+  ::close(m1);
+  std::uint8_t buf[16];
+  for (int i = 0; i < 3; ++i) port.read(buf, sizeof buf, 10);  // sees the hang-up
+  EXPECT_EQ(port.hangups(), 1u);
+  ASSERT_EQ(openpty(&m2, &s2, n2, nullptr, nullptr), 0);
+  termios tio{};
+  tcgetattr(s2, &tio);
+  cfmakeraw(&tio);
+  tcsetattr(s2, TCSANOW, &tio);
+  fs::remove(link);
+  fs::create_symlink(n2, link);
+  ASSERT_EQ(::write(m2, "BC", 2), 2);
+  EXPECT_EQ(read_all(port, 2), (std::vector<std::uint8_t>{'B', 'C'}));
+  EXPECT_EQ(port.reconnects(), 1u);
+  EXPECT_TRUE(port.is_open());
+  ::close(m2);
+  ::close(s2);
+  fs::remove(link);
+}
+
 TEST(SerialPort, UnsupportedBaudAndMissingDeviceFailToOpen) {
   SerialPort a(SerialConfig{"/dev/null", 12345, 100});
   EXPECT_FALSE(a.open());
