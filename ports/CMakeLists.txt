@@ -21,12 +21,15 @@ elseif(NOT CMAKE_CROSSCOMPILING)
 endif()
 target_include_directories(skyray_ports PUBLIC ${PROJECT_SOURCE_DIR})
 
-if(NOT CMAKE_CROSSCOMPILING)
-  add_subdirectory(posix)
-endif()
+# POSIX byte ports (serial, UDP, files, pcap replay): host and aarch64 Linux builds.
+add_subdirectory(posix)
 
 # Every ports/cli/*.cpp is part of the CLI; commands register themselves.
 file(GLOB SKYRAY_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+if(NOT yaml-cpp_FOUND)
+  # `skyray live` reads live.yaml with yaml-cpp; cross builds without it have no live command.
+  list(FILTER SKYRAY_CLI_SOURCES EXCLUDE REGEX "/live_command\\.cpp$")
+endif()
 add_executable(skyray ${SKYRAY_CLI_SOURCES})
 target_link_libraries(skyray PRIVATE skyray_ports skyray_hal)
 if(TARGET skyray_dataset)
