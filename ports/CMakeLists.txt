@@ -30,3 +30,6 @@ if(TARGET skyray_dataset)
 endif()
 skyray_target_options(skyray)
 set_target_properties(skyray PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# ECU path host tools (rinex_to_ubx, ubx_replay, memory_layout).
+add_subdirectory(tools)

@@ -1,0 +1,32 @@
+# ECU firmware path: hal/app engine pieces, the engine on real data against
+# RTKLIB, and the Cortex-M7 firmware under QEMU against the host replay.
+skyray_add_gtest(ecu_unit_test
+  SOURCES ephemeris_table_test.cpp byte_ring_test.cpp position_line_test.cpp
+  LIBS skyray_hal)
+find_package(Threads REQUIRED)
+target_link_libraries(ecu_unit_test PRIVATE Threads::Threads)
+skyray_add_gtest(ecu_engine_realdata_test
+  SOURCES engine_realdata_test.cpp
+  LIBS skyray_ubx_tools
+  LABELS realdata)
+
+# Firmware vs host replay. The firmware is built here, in <build>/_m7 (the same
+# directory and options as skyray.sh), by a setup test, so a host build does not
+# pay for the cross build; the comparison test needs that fixture.
+if(NOT CMAKE_CROSSCOMPILING)
+  find_program(SKYRAY_ARM_GXX arm-none-eabi-g++)
+  find_program(SKYRAY_QEMU_ARM qemu-system-arm)
+  if(SKYRAY_ARM_GXX AND SKYRAY_QEMU_ARM)
+    set(_m7 ${CMAKE_BINARY_DIR}/_m7)
+    add_test(NAME ecu_firmware_build
+      COMMAND sh -c "${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR} -B ${_m7} -G Ninja -DCMAKE_TOOLCHAIN_FILE=${PROJECT_SOURCE_DIR}/toolchains/arm-none-eabi-cortex-m7.cmake -DCMAKE_BUILD_TYPE=MinSizeRel -DSKYRAY_HOST=OFF >/dev/null && ${CMAKE_COMMAND} --build ${_m7} -j2")
+    set_tests_properties(ecu_firmware_build PROPERTIES FIXTURES_SETUP ecu_firmware TIMEOUT 1200 RUN_SERIAL ON)
+    add_test(NAME ecu_firmware_matches_host
+      COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/firmware_check.sh ${CMAKE_BINARY_DIR} ${_m7})
+    set_tests_properties(ecu_firmware_matches_host PROPERTIES FIXTURES_REQUIRED ecu_firmware TIMEOUT 300)
+  else()
+    add_test(NAME ecu_firmware_matches_host
+      COMMAND sh -c "echo 'NOT BUILT: arm-none-eabi-g++ or qemu-system-arm is missing (./skyray.sh deps installs them)'; exit 77")
+    set_tests_properties(ecu_firmware_matches_host PROPERTIES SKIP_RETURN_CODE 77)
+  endif()
+endif()
