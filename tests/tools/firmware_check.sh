@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Firmware vs host: converts the bundled GEONET sample (BSD, tests/data/rtklib-test-rinex)
 # to a UBX stream, runs it through the Cortex-M7 firmware under QEMU mps2-an500 and
-# through the host replay, and requires the printed lines to be identical. Each line
-# carries the IEEE-754 bits of x, y, z (hal/app/position_line.hpp), so "identical"
-# means bit-identical positions.
+# through the host replay (same hal/app code), and compares the lines epoch by epoch:
+# same times and statuses, and x, y, z (read back from the IEEE-754 bits each line
+# carries, hal/app/position_line.hpp) within 1e-6 m. Not bit-identity: newlib's libm
+# (fdlibm) and glibc's sin/cos/atan2/exp differ in the last bits, which moves the
+# positions by about 1e-7 m; the script reports how many coordinates are bit-identical.
 #   tests/tools/firmware_check.sh <host-build> <m7-build> [epochs]
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
@@ -31,17 +33,35 @@ if [ "$rc" -ne 0 ]; then
   exit 1
 fi
 grep -v '^#' "$TMP/fw_raw.txt" > "$TMP/fw.txt" || true
-n_host=$(wc -l < "$TMP/host.txt")
-n_ok=$(grep -c ',ok,' "$TMP/host.txt" || true)
-if ! cmp -s "$TMP/host.txt" "$TMP/fw.txt"; then
-  echo "firmware_check: firmware and host replay differ" >&2
-  diff "$TMP/host.txt" "$TMP/fw.txt" | head -6 >&2
-  exit 1
-fi
-if [ "$n_host" -lt "$EPOCHS" ] || [ "$n_ok" -lt 1 ]; then
-  echo "firmware_check: only $n_host lines ($n_ok solved) for $EPOCHS epochs" >&2
-  exit 1
-fi
+python3 - "$TMP/host.txt" "$TMP/fw.txt" "$EPOCHS" <<'PY'
+import struct, sys
+host = [l.rstrip("\n").split(",") for l in open(sys.argv[1])]
+fw = [l.rstrip("\n").split(",") for l in open(sys.argv[2])]
+epochs = int(sys.argv[3])
+def val(hexbits):
+    return struct.unpack(">d", bytes.fromhex(hexbits))[0]
+def bits(hexbits):
+    return struct.unpack(">q", bytes.fromhex(hexbits))[0]
+if len(host) != len(fw) or len(host) < epochs:
+    sys.exit(f"firmware_check: {len(fw)} firmware lines vs {len(host)} host lines for {epochs} epochs")
+worst_m, worst_ulp, same, coords, solved = 0.0, 0, 0, 0, 0
+for h, f in zip(host, fw):
+    if h[0] != f[0] or h[4] != f[4]:
+        sys.exit(f"firmware_check: epoch/status differ: host {h[0]} {h[4]} firmware {f[0]} {f[4]}")
+    solved += h[4] == "ok"
+    for k in (5, 6, 7):
+        coords += 1
+        d = abs(val(h[k]) - val(f[k]))
+        worst_m = max(worst_m, d)
+        worst_ulp = max(worst_ulp, abs(bits(h[k]) - bits(f[k])))
+        same += h[k] == f[k]
+if worst_m > 1e-6:
+    sys.exit(f"firmware_check: positions differ by {worst_m:.3e} m (> 1e-6 m)")
+if solved == 0:
+    sys.exit("firmware_check: no solved epoch")
+print(f"firmware_check: {len(host)} epoch lines ({solved} solved): Cortex-M7 firmware == host replay within "
+      f"1e-6 m (worst {worst_m:.2e} m, {worst_ulp} ulp); {same}/{coords} coordinates bit-identical; "
+      f"times and statuses identical")
+PY
 grep '^#' "$TMP/fw_raw.txt" || true
-printf 'firmware_check: %d epoch lines (%d solved): Cortex-M7 firmware == host replay bit for bit (QEMU %.1f s)\n' \
-  "$n_host" "$n_ok" "$(awk "BEGIN{print $end - $start}")"
+printf 'firmware_check: QEMU run %.2f s\n' "$(awk "BEGIN{print $end - $start}")"
