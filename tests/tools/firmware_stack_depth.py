@@ -107,7 +107,7 @@ def main():
         print("Call cycles cut: " + ", ".join(sorted(cycles)))
     if unresolved:
         print("Unresolved indirect calls (counted as 0): " + ", ".join(sorted(unresolved)))
-    ext = sorted(u for u in unknown if not u.startswith("__builtin"))
+    ext = sorted(u for u in unknown if not u.startswith(("__builtin", "/", ")")) and "::" not in u.split("(")[0][-3:])
     print("Callees without a stack figure (newlib/libgcc/libm, counted as 0): " + (", ".join(ext[:40]) or "none"))
     top = sorted(((s, name.get(t, t)) for t, s in size.items()), reverse=True)[:12]
     print()

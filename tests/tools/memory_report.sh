@@ -54,8 +54,16 @@ fw_ram=$((fw_data + fw_bss + fw_heap + fw_stack))
 gnss_arena=$(grep -o 'GNSS/HAL arena total\*\* | \*\*[0-9]*' "$TMP/m7_sizes.md" | grep -o '[0-9]*$')
 
 ROOTS=("main" "skyray::hal::UbxFramerBase::feed" "skyray::hal::UbxPositionEngine::process_epoch" "skyray::SppSolver::solve")
-INDIRECT="UbxFramerBase::feed=UbxDecoder::FrameAdapter::on_ubx_frame;UbxDecoder::on_frame=UbxPositionEngine::SinkAdapter::on_;UbxPositionEngine::process_epoch=SemihostingOutput::on_position"
+INDIRECT="UbxFramerBase::parse_buffer=UbxDecoder::FrameAdapter::on_ubx_frame;UbxFramerBase::flush=UbxDecoder::FrameAdapter::on_ubx_frame;UbxDecoder::on_frame=UbxPositionEngine::SinkAdapter::on_;UbxPositionEngine::process_epoch=SemihostingOutput::on_position"
 python3 "$ROOT/tests/tools/firmware_stack_depth.py" "$M7" "${ROOTS[@]}" --indirect "$INDIRECT" >"$TMP/stack.md"
+log "firmware vs host replay"
+cmake --build "$B" -j "$JOBS" --target rinex_to_ubx ubx_replay >/dev/null
+"$ROOT/tests/tools/firmware_check.sh" "$B" "$M7" 2>/dev/null | sed 's/^/    /' >"$TMP/check.txt"
+log "engine vs rnx2rtkp (ecu_engine_realdata_test)"
+cmake --build "$B" -j "$JOBS" --target ecu_engine_realdata_test >/dev/null
+rtk=$("$B/tests/unit/ecu/ecu_engine_realdata_test" 2>/dev/null | grep -o 'worst 3D difference.*' || echo "not run (shared data absent)")
+log "libm probe (newlib vs glibc)"
+"$ROOT/tests/tools/firmware_libm_probe.sh" >"$TMP/libm.md"
 mib() { awk "BEGIN{printf \"%.3f\", $1 / 1048576}"; }
 
 {
@@ -80,8 +88,21 @@ UART RX ISR stub ──push──▶ ByteRing<8192> (SPSC) ──pop──▶ Ub
   IEEE-754 bits of x, y, z.
 - \`tests/tools/firmware_check.sh <host-build> <m7-build>\` (ctest \`ecu_firmware_matches_host\`, which
   builds \`<build>/_m7\` in the fixture \`ecu_firmware_build\`) converts the bundled GEONET sample with
-  \`rinex_to_ubx\`, runs both, and requires identical output: **bit-identical positions**, Cortex-M7 vs x86-64.
-- \`ecu_engine_realdata_test\`: the UBX path against RTKLIB rnx2rtkp on the same files (3 mm bound, 1.7 mm measured).
+  \`rinex_to_ubx\` (120 epochs), runs both, and requires identical epoch times and statuses and positions
+  within 1e-6 m (read back from the printed IEEE bits). Today's run:
+
+$(cat "$TMP/check.txt")
+
+  **Not bit-identical**: the firmware's libm (newlib) and the host's (glibc) round some
+  trigonometric results differently in the last bit (\`tests/tools/firmware_libm_probe.sh\`, same
+  200 arguments on both, same \`-ffp-contract=off\`), which moves positions by ~1e-7 m. Bit identity
+  would need one implementation of these functions in core/ used by both builds.
+
+$(sed 's/^/  /' "$TMP/libm.md")
+- \`ecu_engine_realdata_test\`: the UBX path against RTKLIB rnx2rtkp on the same files (3 mm bound): $rtk.
+  The host RINEX path agrees with rnx2rtkp to 0.07 mm; the UBX path adds the broadcast-resolution
+  round trip (the RINEX header's Klobuchar coefficients are printed with 4 digits and are not on the
+  ICD grid; the ephemerides come back as exact broadcast values instead of 12-digit prints).
 
 ## Static structures (sizeof, bytes)
 
