@@ -2,6 +2,19 @@
 
 namespace skyray::hal {
 
+Status parse_system_letters(const char* letters, SystemMask* mask) {
+  SystemMask m = 0;
+  for (const char* c = letters; c != nullptr && *c != '\0'; ++c) {
+    if (*c == ',') continue;
+    const GnssSystem sys = system_from_letter(*c);
+    if (sys == GnssSystem::kNone) return Status::kInvalidArgument;
+    m = static_cast<SystemMask>(m | system_bit(sys));
+  }
+  if (m == 0) return Status::kInvalidArgument;
+  *mask = m;
+  return Status::kOk;
+}
+
 UbxPositionEngine::SinkAdapter::SinkAdapter(UbxPositionEngine* e) : self(e) {}
 void UbxPositionEngine::SinkAdapter::on_obs_epoch(const ObsEpoch& epoch) { self->process_epoch(epoch); }
 void UbxPositionEngine::SinkAdapter::on_ephemeris(const KeplerEphemeris& eph) { self->add_ephemeris(eph); }

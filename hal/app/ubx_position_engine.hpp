@@ -27,6 +27,10 @@ struct PositionEngineConfig {
   SppOptions spp;  ///< defaults: GPS only, RTKLIB weighting and gate, 15 deg mask
 };
 
+/// RINEX system letters ("G,C,E"; commas optional) to a mask, for the firmware's
+/// and the replay's --systems option. kInvalidArgument on an unknown letter or none.
+Status parse_system_letters(const char* letters, SystemMask* mask);
+
 /// One epoch's outcome; `solution` is valid only during the call.
 struct PositionReport {
   GnssTime epoch_time;  ///< receiver time of the RAWX epoch (GPST)

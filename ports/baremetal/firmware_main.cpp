@@ -12,7 +12,7 @@
 // (section .skyray_arena, linker script mps2_an500.ld), sized at compile time
 // by the configuration; nothing is allocated at run time.
 //
-// Usage (semihosting argv): skyray_fw <stream.ubx> | skyray_fw --sizes
+// Usage (semihosting argv): skyray_fw <stream.ubx> [--systems G,C,E] | skyray_fw --sizes
 #include <cstdio>
 #include <cstring>
 #include <new>
@@ -73,8 +73,15 @@ int print_sizes() {
 int main(int argc, char** argv) {
   if (argc > 1 && std::strcmp(argv[1], "--sizes") == 0) return print_sizes();
   if (argc < 2) {
-    std::printf("usage: skyray_fw <stream.ubx> | --sizes\n");
+    std::printf("usage: skyray_fw <stream.ubx> [--systems G,C,E] | --sizes\n");
     return 2;
+  }
+  hal::PositionEngineConfig cfg;  // the same defaults as ports/tools/ubx_replay.cpp
+  for (int i = 2; i + 1 < argc; ++i) {
+    if (std::strcmp(argv[i], "--systems") == 0 && hal::parse_system_letters(argv[++i], &cfg.spp.systems) != Status::kOk) {
+      std::printf("skyray_fw: --systems takes letters G,R,E,C,J\n");
+      return 2;
+    }
   }
   std::FILE* uart = std::fopen(argv[1], "rb");
   if (uart == nullptr) {
@@ -82,7 +89,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::memset(g_arena, 0, sizeof g_arena);
-  hal::PositionEngineConfig cfg;  // the same defaults as ports/tools/ubx_replay.cpp
   g_fw = new (g_arena) Firmware(cfg);
   static SemihostingOutput output;
   g_fw->engine.set_output(&output);

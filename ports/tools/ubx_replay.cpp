@@ -27,12 +27,21 @@ struct StdoutOutput final : skyray::hal::PositionOutput {
 int main(int argc, char** argv) {
   using namespace skyray;
   if (argc < 2) {
-    std::fprintf(stderr, "usage: ubx_replay <stream.ubx> [--chunk N]\n");
+    std::fprintf(stderr, "usage: ubx_replay <stream.ubx> [--chunk N] [--systems G,C,E]\n");
     return 2;
   }
   std::size_t chunk = 4096;
-  for (int i = 2; i + 1 < argc; ++i)
-    if (std::strcmp(argv[i], "--chunk") == 0) chunk = static_cast<std::size_t>(std::strtoul(argv[++i], nullptr, 10));
+  hal::PositionEngineConfig cfg;  // the same defaults as ports/baremetal/firmware_main.cpp
+  for (int i = 2; i + 1 < argc; ++i) {
+    if (std::strcmp(argv[i], "--chunk") == 0) {
+      chunk = static_cast<std::size_t>(std::strtoul(argv[++i], nullptr, 10));
+    } else if (std::strcmp(argv[i], "--systems") == 0) {
+      if (hal::parse_system_letters(argv[++i], &cfg.spp.systems) != Status::kOk) {
+        std::fprintf(stderr, "ubx_replay: --systems takes letters G,R,E,C,J\n");
+        return 2;
+      }
+    }
+  }
   if (chunk == 0) chunk = 1;
   std::FILE* f = std::fopen(argv[1], "rb");
   if (f == nullptr) {
@@ -40,7 +49,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   StdoutOutput out;
-  hal::PositionEngineConfig cfg;  // the same defaults as ports/baremetal/firmware_main.cpp
   auto engine = std::make_unique<hal::UbxPositionEngine>(cfg, &out);
   auto decoder = std::make_unique<hal::UbxDecoder>(engine->sink());
   std::vector<std::uint8_t> buf(chunk);

@@ -30,3 +30,6 @@ if(NOT CMAKE_CROSSCOMPILING)
     set_tests_properties(ecu_firmware_matches_host PROPERTIES SKIP_RETURN_CODE 77)
   endif()
 endif()
+
+# Own binary: it replaces the global allocators (tests/common/alloc_counter.hpp).
+skyray_add_gtest(ecu_noalloc_test SOURCES engine_noalloc_test.cpp LIBS skyray_ubx_tools)

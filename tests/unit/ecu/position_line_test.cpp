@@ -45,3 +45,20 @@ TEST(PositionLine, TooSmallBufferGivesEmptyString) {
 
 }  // namespace
 }  // namespace skyray::hal
+
+namespace skyray::hal {
+namespace {
+
+TEST(SystemLetters, ParsesRinexLettersAndRejectsOthers) {
+  SystemMask m = 0;
+  ASSERT_EQ(parse_system_letters("G,C", &m), Status::kOk);
+  EXPECT_EQ(m, static_cast<SystemMask>(system_bit(GnssSystem::kGps) | system_bit(GnssSystem::kBeidou)));
+  ASSERT_EQ(parse_system_letters("E", &m), Status::kOk);
+  EXPECT_EQ(m, system_bit(GnssSystem::kGalileo));
+  EXPECT_EQ(parse_system_letters("G,X", &m), Status::kInvalidArgument);
+  EXPECT_EQ(m, system_bit(GnssSystem::kGalileo));  // unchanged on error
+  EXPECT_EQ(parse_system_letters(",", &m), Status::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace skyray::hal
