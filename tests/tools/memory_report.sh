@@ -59,9 +59,32 @@ python3 "$ROOT/tests/tools/firmware_stack_depth.py" "$M7" "${ROOTS[@]}" --indire
 log "firmware vs host replay"
 cmake --build "$B" -j "$JOBS" --target rinex_to_ubx ubx_replay >/dev/null
 "$ROOT/tests/tools/firmware_check.sh" "$B" "$M7" 2>/dev/null | sed 's/^/    /' >"$TMP/check.txt"
+"$ROOT/tests/tools/firmware_check.sh" "$B" "$M7" hk-tst-2019 2>/dev/null | sed 's/^/    /' >>"$TMP/check.txt" ||
+  echo "    hk-tst-2019: not run (shared data absent)" >>"$TMP/check.txt"
 log "engine vs rnx2rtkp (ecu_engine_realdata_test)"
 cmake --build "$B" -j "$JOBS" --target ecu_engine_realdata_test >/dev/null
-rtk=$("$B/tests/unit/ecu/ecu_engine_realdata_test" 2>/dev/null | grep -o 'worst 3D difference.*' || echo "not run (shared data absent)")
+rtk=$("$B/tests/unit/ecu/ecu_engine_realdata_test" 2>/dev/null | grep -o 'worst 3D difference.*' | paste -sd ';' - | sed 's/;/; /g')
+[ -n "$rtk" ] || rtk="not run (shared data absent)"
+# The host RINEX path (skyray spp) on the same GEONET files, against the same rnx2rtkp solution.
+SHARED=${SKYRAY_SHARED_DATA:-$ROOT/../shared/data}
+host_rtk="not run (shared data absent)"
+if [ -f "$SHARED/rtklib-test-rinex/rtklib_spp_07590920.pos" ]; then
+  cmake --build "$B" -j "$JOBS" --target skyray >/dev/null
+  "$B/skyray" spp "$ROOT/tests/data/rtklib-test-rinex/07590920.05o" "$ROOT/tests/data/rtklib-test-rinex/07590920.05n" \
+    --out "$TMP/spp.csv" --ecef "$TMP/spp_ecef.csv" 2>/dev/null
+  host_rtk=$(python3 - "$TMP/spp_ecef.csv" "$SHARED/rtklib-test-rinex/rtklib_spp_07590920.pos" <<'PY'
+import math, sys
+ref = {}
+for l in open(sys.argv[2]):
+    if not l.startswith("%"):
+        f = l.split()
+        ref[int(f[0]) * 604800 + round(float(f[1]))] = tuple(map(float, f[2:5]))
+d = [math.dist(ref[round(float(f[0]))], tuple(map(float, f[1:4])))
+     for f in (l.strip().split(",") for l in list(open(sys.argv[1]))[1:]) if f[4] == "ok" and round(float(f[0])) in ref]
+print(f"{max(d) * 1000:.2f} mm worst over {len(d)} epochs")
+PY
+)
+fi
 log "libm probe (newlib vs glibc)"
 "$ROOT/tests/tools/firmware_libm_probe.sh" >"$TMP/libm.md"
 mib() { awk "BEGIN{printf \"%.3f\", $1 / 1048576}"; }
@@ -88,7 +111,8 @@ UART RX ISR stub ──push──▶ ByteRing<8192> (SPSC) ──pop──▶ Ub
   IEEE-754 bits of x, y, z.
 - \`tests/tools/firmware_check.sh <host-build> <m7-build>\` (ctest \`ecu_firmware_matches_host\`, which
   builds \`<build>/_m7\` in the fixture \`ecu_firmware_build\`) converts the bundled GEONET sample with
-  \`rinex_to_ubx\` (120 epochs), runs both, and requires identical epoch times and statuses and positions
+  \`rinex_to_ubx\` (120 epochs; \`ecu_firmware_matches_host_hk\`, label realdata: the Hong Kong M8T drive,
+  GPS + BeiDou, 1760 epochs), runs both, and requires identical epoch times and statuses and positions
   within 1e-6 m (read back from the printed IEEE bits). Today's run:
 
 $(cat "$TMP/check.txt")
@@ -100,7 +124,7 @@ $(cat "$TMP/check.txt")
 
 $(sed 's/^/  /' "$TMP/libm.md")
 - \`ecu_engine_realdata_test\`: the UBX path against RTKLIB rnx2rtkp on the same files (3 mm bound): $rtk.
-  The host RINEX path agrees with rnx2rtkp to 0.07 mm; the UBX path adds the broadcast-resolution
+  On GEONET the host RINEX path (\`skyray spp\`) agrees with rnx2rtkp to $host_rtk; the UBX path adds the broadcast-resolution
   round trip (the RINEX header's Klobuchar coefficients are printed with 4 digits and are not on the
   ICD grid; the ephemerides come back as exact broadcast values instead of 12-digit prints).
 

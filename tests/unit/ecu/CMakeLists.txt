@@ -24,6 +24,11 @@ if(NOT CMAKE_CROSSCOMPILING)
     add_test(NAME ecu_firmware_matches_host
       COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/firmware_check.sh ${CMAKE_BINARY_DIR} ${_m7})
     set_tests_properties(ecu_firmware_matches_host PROPERTIES FIXTURES_REQUIRED ecu_firmware TIMEOUT 300)
+    # Shared-data drive (GPS + BeiDou, 1760 epochs, ~5 s under QEMU).
+    add_test(NAME ecu_firmware_matches_host_hk
+      COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/firmware_check.sh ${CMAKE_BINARY_DIR} ${_m7} hk-tst-2019)
+    set_tests_properties(ecu_firmware_matches_host_hk PROPERTIES FIXTURES_REQUIRED ecu_firmware TIMEOUT 300
+      LABELS realdata)
   else()
     add_test(NAME ecu_firmware_matches_host
       COMMAND sh -c "echo 'NOT BUILT: arm-none-eabi-g++ or qemu-system-arm is missing (./skyray.sh deps installs them)'; exit 77")

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/geo/wgs84.hpp"
 #include "core/gnss/ephemeris_select.hpp"
 #include "hal/app/ubx_position_engine.hpp"
 #include "ports/rinex/rinex_nav_reader.hpp"
@@ -44,14 +45,14 @@ std::map<std::int64_t, Eigen::Vector3d> read_ecef_pos(const std::string& path) {
 }
 
 /// Builds the stream the way rinex_to_ubx does (each ephemeris before its first use).
-std::vector<std::uint8_t> geonet_stream(int* epochs) {
+std::vector<std::uint8_t> ubx_stream(const std::string& obs, const std::vector<std::string>& navs, int* epochs) {
   ports::ParseError err;
   ports::NavData nav;
-  EXPECT_TRUE(ports::read_rinex_nav(kRinex + "n", &nav, &err)) << err.to_string();
+  for (const auto& n : navs) EXPECT_TRUE(ports::read_rinex_nav(n, &nav, &err)) << err.to_string();
   nav.finalize();
   const NavView view = nav.view();
   ports::RinexObsReader reader;
-  EXPECT_TRUE(reader.open(kRinex + "o", &err)) << err.to_string();
+  EXPECT_TRUE(reader.open(obs, &err)) << err.to_string();
   tools::UbxStreamWriter w;
   std::vector<bool> sent(nav.eph.size(), false);
   auto epoch = std::make_unique<ObsEpoch>();
@@ -90,7 +91,7 @@ TEST(EcuEngineRealData, GeonetUbxStreamMatchesRtklibRnx2rtkp) {
   const auto ref = read_ecef_pos(test::shared_data("rtklib-test-rinex/rtklib_spp_07590920.pos"));
   ASSERT_EQ(ref.size(), 115u);  // PROVENANCE.md: 115 solved epochs of 120
   int epochs = 0;
-  const std::vector<std::uint8_t> stream = geonet_stream(&epochs);
+  const std::vector<std::uint8_t> stream = ubx_stream(kRinex + "o", {kRinex + "n"}, &epochs);
   ASSERT_EQ(epochs, 120);
 
   Collect out;
@@ -119,6 +120,62 @@ TEST(EcuEngineRealData, GeonetUbxStreamMatchesRtklibRnx2rtkp) {
     worst_m = std::max(worst_m, (it->second - want).norm());
   }
   EXPECT_LT(worst_m, 0.003);
+  std::printf("worst 3D difference to rnx2rtkp over %zu epochs: %.5f m\n", ref.size(), worst_m);
+}
+
+/// RTKLIB lat/lon/height .pos -> ECEF (WGS84), keyed by GPST in 0.1 s.
+std::map<std::int64_t, Eigen::Vector3d> read_llh_pos(const std::string& path) {
+  std::map<std::int64_t, Eigen::Vector3d> out;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '%') continue;
+    int week = 0;
+    double tow = 0, lat = 0, lon = 0, h = 0;
+    if (std::sscanf(line.c_str(), "%d %lf %lf %lf %lf", &week, &tow, &lat, &lon, &h) != 5) continue;
+    Geodetic g;
+    g.lat_rad = lat * kDegToRad;
+    g.lon_rad = lon * kDegToRad;
+    g.height_m = h;
+    out[std::llround((static_cast<double>(week) * 604800.0 + tow) * 10.0)] = geodetic_to_ecef(g);
+  }
+  return out;
+}
+
+// Hong Kong urban drive, u-blox M8T, GPS + BeiDou (D1 and D2 GEO ephemerides
+// through SFRBX), against the rnx2rtkp solution stored with the shared data.
+TEST(EcuEngineRealData, HongKongGpsBeidouUbxStreamMatchesRtklibRnx2rtkp) {
+  const std::string d = test::shared_data("hk-tst-2019-m8t-drive/");
+  const auto ref = read_llh_pos(d + "rtklib_spp.pos");
+  ASSERT_EQ(ref.size(), 623u);
+  int epochs = 0;
+  const std::vector<std::uint8_t> stream =
+      ubx_stream(d + "COM3_190428_124409.obs", {d + "hksc1180.19n", d + "hksc1180.19b"}, &epochs);
+  ASSERT_EQ(epochs, 1760);
+  struct Collect10 final : PositionOutput {
+    std::map<std::int64_t, Eigen::Vector3d> solved;
+    void on_position(const PositionReport& r) override {
+      if (r.status == Status::kOk) solved[std::llround(r.epoch_time.to_seconds() * 10.0)] = r.solution->pos_ecef_m;
+    }
+  };
+  static Collect10 out;
+  PositionEngineConfig cfg;
+  cfg.spp.systems = static_cast<SystemMask>(system_bit(GnssSystem::kGps) | system_bit(GnssSystem::kBeidou));
+  static UbxPositionEngine engine(cfg, &out);
+  static UbxDecoder decoder(engine.sink());
+  decoder.feed(stream.data(), stream.size());
+  decoder.flush();
+  EXPECT_EQ(decoder.stats().decode_errors, 0u);
+  EXPECT_EQ(engine.ephemerides().stats().evicted, 0u);
+  EXPECT_EQ(out.solved.size(), ref.size());
+  double worst_m = 0.0;
+  for (const auto& [t, want] : ref) {
+    const auto it = out.solved.find(t);
+    ASSERT_NE(it, out.solved.end()) << "epoch " << static_cast<double>(t) / 10.0 << " not solved";
+    worst_m = std::max(worst_m, (it->second - want).norm());
+  }
+  // .pos prints 1e-9 deg (0.1 mm) and 0.1 mm height; measured 0.2 mm.
+  EXPECT_LT(worst_m, 0.001);
   std::printf("worst 3D difference to rnx2rtkp over %zu epochs: %.5f m\n", ref.size(), worst_m);
 }
 
