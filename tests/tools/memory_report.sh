@@ -99,6 +99,23 @@ Compilers: host $(c++ --version | head -1); Cortex-M7 $(arm-none-eabi-g++ --vers
 (MinSizeRel \`-Os\`, \`-mcpu=cortex-m7 -mfpu=fpv5-d16 -mfloat-abi=hard -mthumb\`, newlib-nano);
 aarch64 $(aarch64-linux-gnu-g++ --version | head -1) (RelWithDebInfo \`-O2\`).
 
+## How to run
+
+\`\`\`
+cmake --build build --target rinex_to_ubx ubx_replay            # host tools (ports/tools)
+build/rinex_to_ubx tests/data/rtklib-test-rinex/07590920.05o tests/data/rtklib-test-rinex/07590920.05n \\
+  --epochs 20 --out build/geonet20.ubx                            # RINEX -> SFRBX + RAWX stream
+build/ubx_replay build/geonet20.ubx [--systems GC] [--chunk N]    # host replay, one line per epoch
+qemu-system-arm -M mps2-an500 -nographic -semihosting-config \\
+  enable=on,target=native,arg=skyray_fw,arg=build/geonet20.ubx -kernel build/_m7/skyray_fw.elf
+tests/tools/firmware_check.sh build build/_m7 [geonet|hk-tst-2019] # firmware vs host
+tests/tools/memory_report.sh build docs/embedded.md                # this file
+\`\`\`
+
+Line format (\`hal/app/position_line.hpp\`): \`t_s,x_m,y_m,z_m,status,xbits,ybits,zbits\` with t in GPST
+seconds since 1980-01-06, ECEF metres to 0.1 mm, then the IEEE-754 bits of x, y, z in hex.
+Semihosting arguments cannot contain commas (QEMU's option syntax): write \`--systems GC\`.
+
 ## The firmware path
 
 \`\`\`
@@ -123,10 +140,13 @@ $(cat "$TMP/check.txt")
   would need one implementation of these functions in core/ used by both builds.
 
 $(sed 's/^/  /' "$TMP/libm.md")
-- \`ecu_engine_realdata_test\`: the UBX path against RTKLIB rnx2rtkp on the same files (3 mm bound): $rtk.
+- \`ecu_engine_realdata_test\`: the UBX path against RTKLIB rnx2rtkp on the same files (GEONET bound 3 mm,
+  Hong Kong bound 1 mm): $rtk.
   On GEONET the host RINEX path (\`skyray spp\`) agrees with rnx2rtkp to $host_rtk; the UBX path adds the broadcast-resolution
-  round trip (the RINEX header's Klobuchar coefficients are printed with 4 digits and are not on the
-  ICD grid; the ephemerides come back as exact broadcast values instead of 12-digit prints).
+  round trip: the RINEX 2 header's Klobuchar coefficients are printed with 4 digits and are not on
+  the ICD grid (alpha0 = 12.004 LSB is sent as 12), and the ephemerides come back as the exact
+  broadcast values while rnx2rtkp uses RINEX's 12-digit prints (M0 = 2.47111681993 rad is 1e-11 rad,
+  0.3 mm along-track, away from the broadcast value).
 
 ## Static structures (sizeof, bytes)
 
