@@ -1,6 +1,7 @@
 // Done-when 6: zero heap allocations after init in insert, evict, carve,
 // march and sweep. This binary replaces malloc/calloc/realloc/free (glibc's
-// __libc_* underneath) and every operator new, and counts calls while armed.
+// __libc_* underneath) and every operator new, and counts calls while armed
+// (under ASan it counts through the sanitizer's allocator hook instead).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -9,11 +10,6 @@
 
 #include "tests/unit/map/map_fixture.hpp"
 
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-extern "C" void __libc_free(void*);
-
 namespace {
 std::atomic<bool> g_armed{false};
 std::atomic<long> g_allocs{0};
@@ -21,6 +17,22 @@ void note() {
   if (g_armed.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
 }
 }  // namespace
+
+#if defined(__SANITIZE_ADDRESS__)
+// Under ASan the allocator is the sanitizer's: count through its hook instead
+// of replacing malloc (which would bypass the instrumentation).
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+namespace {
+void asan_malloc_hook(const volatile void*, std::size_t) { note(); }
+void asan_free_hook(const volatile void*) {}
+const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(asan_malloc_hook, asan_free_hook);
+}  // namespace
+#else
+extern "C" void* __libc_malloc(std::size_t);
+extern "C" void* __libc_calloc(std::size_t, std::size_t);
+extern "C" void* __libc_realloc(void*, std::size_t);
+extern "C" void __libc_free(void*);
 
 extern "C" void* malloc(std::size_t n) {
   note();
@@ -52,6 +64,7 @@ void operator delete(void* p) noexcept { __libc_free(p); }
 void operator delete[](void* p) noexcept { __libc_free(p); }
 void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
 void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
+#endif
 
 namespace skyray::test {
 namespace {
