@@ -13,6 +13,12 @@ enum class MarchMode : std::uint8_t {
   kVoxelDda,   ///< exact voxel traversal (Amanatides-Woo 3D-DDA), voxel count > dda_count_threshold
 };
 
+/// Points counted as N_k around a fixed-step march point.
+enum class Neighbourhood : std::uint8_t {
+  k2x2x2,  ///< the 8 voxels nearest the point: a 2-voxel cube containing the sphere of radius v/2
+  k3x3x3,  ///< the point's voxel and its 26 neighbours (KISS-ICP stencil): contains the sphere of radius v
+};
+
 /// How the NLOS delay is computed from the reflection point P (relative to the antenna).
 enum class DelayModel : std::uint8_t {
   kGeneral,    ///< docs/algorithms.md section 3: delta = |P| - P.u (exact for a specular point)
@@ -45,7 +51,8 @@ struct MapParams {
   MarchMode march_mode = MarchMode::kFixedStep;
   double step_m = 0.5;              ///< Delta d_pix [m]
   double max_distance_m = 250.0;    ///< D_thres [m]
-  std::uint32_t count_threshold = 3;  ///< N_thres: blocked when N_k > this [points]
+  Neighbourhood neighbourhood = Neighbourhood::k2x2x2;  ///< N_k stencil (paper: radius search)
+  std::uint32_t count_threshold = 2;  ///< N_thres: blocked when N_k > this [points]
   std::uint32_t dda_count_threshold = 1;  ///< DDA: blocked when a voxel count > this [points]
   double start_offset_m = 0.5;      ///< first step from the antenna [m]
   // --- reflector search (Alg. 3) --------------------------------------------
@@ -77,6 +84,10 @@ struct MapParams {
     p.unobserved_outcome = false;
     p.reflector_rule = ReflectorRule::kClosest;
     p.require_facing = false;
+    // docs/algorithms.md section 4 defaults for the paper's unstated values:
+    // neighbour radius = step = 0.5 m (-> the 2x2x2 stencil), N_thres = 3.
+    p.neighbourhood = Neighbourhood::k2x2x2;
+    p.count_threshold = 3;
     p.delay_model = DelayModel::kPaperEq6;
     return p;
   }

@@ -69,7 +69,9 @@ bool RayMarcher::unobserved_above_column(const VoxelKey& k) const {
     const VoxelKey below{k.x, k.y, k.z - static_cast<std::int32_t>(d)};
     if (!g.voxel_occupied(below)) continue;
     const VoxelSlot* s = g.find(below);
-    if (s == nullptr || VoxelGrid::effective_count(*s) == 0) continue;
+    if (s == nullptr) continue;
+    // A carved voxel is space a beam saw free: the column is observed here.
+    if (VoxelGrid::effective_count(*s) == 0) return false;
     // The top of this occupied column: observed if some beam of the window
     // crossed the voxel above it.
     return s->above_free_seq == 0 || s->above_free_seq < oldest;
@@ -85,13 +87,17 @@ MarchResult RayMarcher::march_fixed(const Eigen::Vector3d& o, const Eigen::Vecto
   const double v = prm.voxel_size_m;
   const double inv = 1.0 / v;
   const double step = prm.step_m;
-  // The 2x2x2 block of a step point p starts at floor(p/v - 1/2); once that
-  // exceeds the top voxel and the ray climbs, nothing can be found any more.
-  const double top_z_m = (static_cast<double>(g.top_z_index()) + 1.5) * v;
+  // The block of a step point p starts at floor(p/v - off); once that exceeds
+  // the top voxel and the ray climbs, nothing can be found any more.
+  const double top_z_m = (static_cast<double>(g.top_z_index()) + 2.0) * v;
   const bool climbing = u.z() >= 0.0;
   const auto n_steps = static_cast<std::uint32_t>(std::floor((prm.max_distance_m - start_m) / step)) + 1u;
   const double brick_m = v * (1 << kBrickShift);
   const bool unobs = prm.unobserved_outcome && climbing;
+  // Neighbourhood: the 2x2x2 voxels nearest the point (base floor(p/v - 1/2)) or
+  // the 3x3x3 around its voxel (base floor(p/v) - 1).
+  const int nb = prm.neighbourhood == Neighbourhood::k3x3x3 ? 3 : 2;
+  const double off = nb == 3 ? 1.0 : 0.5;
   BrickCache cache(g);
   r.distance_m = prm.max_distance_m;
   std::uint32_t k = 0;
@@ -104,20 +110,20 @@ MarchResult RayMarcher::march_fixed(const Eigen::Vector3d& o, const Eigen::Vecto
       break;
     }
     ++r.steps;
-    const VoxelKey b{voxel_index(pt.x() * inv - 0.5, 1.0), voxel_index(pt.y() * inv - 0.5, 1.0),
-                     voxel_index(pt.z() * inv - 0.5, 1.0)};
-    const bool one_brick = (b.x >> kBrickShift) == ((b.x + 1) >> kBrickShift) &&
-                           (b.y >> kBrickShift) == ((b.y + 1) >> kBrickShift) &&
-                           (b.z >> kBrickShift) == ((b.z + 1) >> kBrickShift);
+    const VoxelKey b{voxel_index(pt.x() * inv - off, 1.0), voxel_index(pt.y() * inv - off, 1.0),
+                     voxel_index(pt.z() * inv - off, 1.0)};
+    const bool one_brick = (b.x >> kBrickShift) == ((b.x + nb - 1) >> kBrickShift) &&
+                           (b.y >> kBrickShift) == ((b.y + nb - 1) >> kBrickShift) &&
+                           (b.z >> kBrickShift) == ((b.z + nb - 1) >> kBrickShift);
     // With (b) on, a climbing ray over an occupied brick must look down into it.
     const bool look_down = unobs && g.brick_occupied(VoxelKey{b.x, b.y, b.z - (1 << kBrickShift)});
     if (one_brick && !g.brick_occupied(b) && !look_down) {
       if (k < profile.size()) profile[k] = 0;
       // Skip every step whose block stays in this empty brick: block base in
-      // [B0, B0+6] per axis <=> p in [(B0+0.5) v, (B0+7.5) v).
-      const Eigen::Vector3d lo(((b.x >> kBrickShift) * 8 + 0.5) * v, ((b.y >> kBrickShift) * 8 + 0.5) * v,
-                               ((b.z >> kBrickShift) * 8 + 0.5) * v);
-      const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m - v);
+      // [B0, B0+8-n] per axis <=> p in [(B0+off) v, (B0+9-n+off) v).
+      const Eigen::Vector3d lo(((b.x >> kBrickShift) * 8 + off) * v, ((b.y >> kBrickShift) * 8 + off) * v,
+                               ((b.z >> kBrickShift) * 8 + off) * v);
+      const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m - (nb - 1) * v);
       const double t_exit = ray_box_exit_m(o, u, lo, hi);
       const double k_last = std::floor((t_exit - start_m) / step);  // last step still inside
       if (k_last > static_cast<double>(k)) {
@@ -128,8 +134,8 @@ MarchResult RayMarcher::march_fixed(const Eigen::Vector3d& o, const Eigen::Vecto
       continue;
     }
     std::uint32_t n = 0;
-    const VoxelSlot* hit[8] = {};
-    VoxelKey hk[8];
+    const VoxelSlot* hit[27] = {};
+    VoxelKey hk[27];
     int nh = 0;
     // One (cached) brick lookup serves the whole block in the common case.
     const BrickSlot* brick = one_brick ? cache.get(b) : nullptr;
@@ -137,8 +143,8 @@ MarchResult RayMarcher::march_fixed(const Eigen::Vector3d& o, const Eigen::Vecto
       if (k < profile.size()) profile[k] = 0;
       continue;
     }
-    for (int c = 0; c < 8; ++c) {
-      const VoxelKey q{b.x + (c & 1), b.y + ((c >> 1) & 1), b.z + ((c >> 2) & 1)};
+    for (int c = 0; c < nb * nb * nb; ++c) {
+      const VoxelKey q{b.x + c % nb, b.y + (c / nb) % nb, b.z + c / (nb * nb)};
       const BrickSlot* bq = one_brick ? brick : cache.get(q);
       if (bq == nullptr || !brick_has(*bq, q)) continue;
       const VoxelSlot* s = g.find(q);

@@ -259,7 +259,10 @@ void SlidingWindowMap::carve_frame(const LidarFrameInput& in, std::uint32_t seq,
   const std::size_t stride = budget == 0 || total <= budget ? 1u : (total + budget - 1) / budget;
   std::uint32_t beams = 0;
   std::uint64_t visits = 0;
-  for (std::size_t i = 0; i < in.points.size(); i += stride) {
+  // A different phase each frame: over a few frames the subsample covers every
+  // beam direction instead of the same sparse fan (coverage matters more than count).
+  const std::size_t phase = stride > 1 ? (std::size_t{seq} * 7919u) % stride : 0u;
+  for (std::size_t i = phase; i < in.points.size(); i += stride) {
     const LidarPoint& lp = in.points[i];
     const Eigen::Vector3d d(lp.x_m, lp.y_m, lp.z_m);
     if (!finite3(d.x(), d.y(), d.z())) continue;
@@ -270,7 +273,7 @@ void SlidingWindowMap::carve_frame(const LidarFrameInput& in, std::uint32_t seq,
     visits += carve_beam(t, r * (d / range), len, seq);
     ++beams;
   }
-  for (std::size_t i = 0; i < in.no_return_dirs.size(); i += stride) {
+  for (std::size_t i = phase; i < in.no_return_dirs.size(); i += stride) {
     const LidarPoint& lp = in.no_return_dirs[i];
     const Eigen::Vector3d d(lp.x_m, lp.y_m, lp.z_m);
     const double n = d.norm();

@@ -1,0 +1,135 @@
+// The three improvements beyond the paper, each on an analytic scene where the
+// paper's method is provably wrong: (a) carving stale points of a moved object
+// and of the ego volume, (b) unobserved space above a facade taller than the
+// LiDAR sees, (c) the specular check rejecting a pole that the closest rule picks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tests/unit/map/map_fixture.hpp"
+
+namespace skyray::test {
+namespace {
+
+using Fx = MapFixture<40, 80000, (1u << 17)>;
+BeamPattern pattern() {
+  BeamPattern bp;
+  bp.az_step_deg = 0.4;
+  return bp;
+}
+
+TEST(BeyondPaper, CarvingClearsAnObjectThatMovedAway) {
+  // A 4.4 m tall box (bus) stands 8 m east for 5 frames, then leaves; 10 more frames of empty road.
+  Scene with_bus, empty;
+  with_bus.boxes.push_back({{8.0, -6.0, 0.0}, {10.5, 6.0, 4.4}});
+  MapParams carve;
+  MapParams paper = MapParams::paper();
+  paper.require_facing = true;
+  Fx fa(carve), fp(paper);
+  const Eigen::Vector3d pos(0, 0, 1.9);
+  for (int i = 0; i < 15; ++i) {
+    const ScanFrame f = scan(i < 5 ? with_bus : empty, pos, 0.0, pattern(), 0.1 * i);
+    fa.insert(f);
+    fp.insert(f);
+  }
+  const Eigen::Vector3d u = enu_dir(deg(90), deg(10));  // through where the bus was
+  ASSERT_FALSE(empty.blocked(pos, u));
+  EXPECT_EQ(RayMarcher(fp.map).march(pos, u).outcome, RayOutcome::kNlos);  // paper: the stale bus blocks
+  EXPECT_EQ(RayMarcher(fa.map).march(pos, u).outcome, RayOutcome::kLos);   // carved
+  // The points are still in the window (counts unchanged); only their evidence changed.
+  EXPECT_EQ(fa.map.grid().stats().occupied_voxels, fp.map.grid().stats().occupied_voxels);
+}
+
+TEST(BeyondPaper, CarvingKeepsAnObjectThatIsStillThere) {
+  Scene s;
+  s.boxes.push_back({{8.0, -6.0, 0.0}, {10.5, 6.0, 4.4}});
+  Fx fa{MapParams()};
+  const Eigen::Vector3d pos(0, 0, 1.9);
+  for (int i = 0; i < 15; ++i) fa.insert(scan(s, pos + Eigen::Vector3d(0, 0.3 * i, 0), 0.0, pattern(), 0.1 * i));
+  EXPECT_EQ(RayMarcher(fa.map).march(pos, enu_dir(deg(90), deg(10))).outcome, RayOutcome::kNlos);
+}
+
+TEST(BeyondPaper, EgoVolumeIsFreeSpace) {
+  // Points left exactly where the car now is (e.g. the car ahead, 2 s ago) are cleared by the ego box.
+  MapParams carve;
+  carve.carving = false;  // only the ego-volume rule
+  Fx fx(carve);
+  std::vector<Eigen::Vector3d> stale;
+  for (double x = 4.8; x <= 5.2; x += 0.05)
+    for (double z = 0.5; z <= 1.5; z += 0.05) stale.emplace_back(x, 0.0, z);
+  fx.insert(frame_from_world(stale, Eigen::Vector3d(0, 0, 1.9)));
+  const Eigen::Vector3d u = enu_dir(deg(90), deg(-8));
+  EXPECT_EQ(RayMarcher(fx.map).march({0, 0, 1.9}, u).outcome, RayOutcome::kNlos);
+  // The car drives 5 m east: its own box now contains those points.
+  fx.insert(frame_from_world({}, Eigen::Vector3d(5, 0, 1.9)));
+  EXPECT_EQ(RayMarcher(fx.map).march({0, 0, 1.9}, u).outcome, RayOutcome::kLos);
+}
+
+TEST(BeyondPaper, UnobservedSpaceAboveATallFacadeIsLikelyBlocked) {
+  // 40 m facade 10 m east; the LiDAR (+10.7 deg top beam) sees it up to ~5-8 m from these positions.
+  Scene tall, low;
+  tall.boxes.push_back({{10.0, -40.0, 0.0}, {12.0, 40.0, 40.0}});
+  low.boxes.push_back({{10.0, -40.0, 0.0}, {12.0, 40.0, 3.0}});  // a 3 m wall: its top is seen, sky above it too
+  Fx ft{MapParams()}, fl{MapParams()};
+  MapParams no_b;
+  no_b.unobserved_outcome = false;
+  for (int i = 0; i < 20; ++i) {
+    const Eigen::Vector3d pos(0, -10.0 + 1.0 * i, 1.9);
+    ft.insert(scan(tall, pos, deg(90), pattern(), 0.1 * i));
+    fl.insert(scan(low, pos, deg(90), pattern(), 0.1 * i));
+  }
+  const Eigen::Vector3d a(0, 0, 1.9);
+  // Meets x = 10 at z = 6.6 m: ~2 m above the highest facade point seen, inside the
+  // column depth the march looks down (unobserved_column_depth = 8 voxels = 4 m).
+  const Eigen::Vector3d u = enu_dir(deg(90), deg(25));
+  ASSERT_TRUE(tall.blocked(a, u));
+  ASSERT_FALSE(low.blocked(a, u));
+  EXPECT_EQ(RayMarcher(ft.map, no_b).march(a, u).outcome, RayOutcome::kLos);  // the paper's miss
+  EXPECT_EQ(RayMarcher(ft.map).march(a, u).outcome, RayOutcome::kLikelyBlocked);
+  EXPECT_EQ(RayMarcher(fl.map).march(a, u).outcome, RayOutcome::kLos);  // observed roof: no false alarm
+}
+
+TEST(BeyondPaper, SpecularCheckRejectsAPoleTheClosestRulePicks) {
+  // Satellite west at 30 deg; a wall 10 m east faces it (true delay 2 * 10 * cos 30 = 17.32 m);
+  // a lamp pole 4 m east, 3 m north is closer but cannot mirror the satellite onto the antenna.
+  Scene s;
+  s.boxes.push_back({{10.0, -20.0, 0.0}, {12.0, 20.0, 20.0}});
+  s.boxes.push_back({{3.85, 2.85, 0.0}, {4.15, 3.15, 10.0}});
+  MapParams prm;
+  prm.carving = false;
+  prm.unobserved_outcome = false;
+  Fx fx(prm);
+  const Eigen::Vector3d a(0, 0, 1.9);
+  ASSERT_EQ(insert_faces(fx, s, a, 0.15).status, Status::kOk);
+  const double az = deg(270), el = deg(30);
+  const double truth = 2.0 * 10.0 * std::cos(el);
+  ASSERT_NEAR(*s.reflection_delay(a, enu_dir(az, el)), truth, 1e-9);
+  const ReflectorResult closest = search_reflector(RayMarcher(fx.map), fx.map, a, Eigen::Matrix3d::Identity(), az, el);
+  ASSERT_TRUE(closest.found);
+  EXPECT_LT(closest.best.distance_m, 8.0);            // it took the pole
+  EXPECT_GT(std::fabs(closest.best.delay_m - truth), 3.0);
+  MapParams spec = prm;
+  spec.reflector_rule = ReflectorRule::kSpecular;
+  const RayMarcher ms(fx.map, spec);
+  const ReflectorResult r = search_reflector(ms, fx.map, a, Eigen::Matrix3d::Identity(), az, el);
+  ASSERT_TRUE(r.found);
+  EXPECT_GT(r.specular_rejected, 0u);
+  EXPECT_NEAR(r.best.delay_m, truth, prm.voxel_size_m + 0.2);
+  EXPECT_LT(r.best.mirror_error_deg, prm.specular_tolerance_deg);
+}
+
+TEST(BeyondPaper, DownsampleOnInsertKeepsOnePointPerCell) {
+  MapParams prm;
+  prm.downsample_m = 0.2;
+  MapFixture<2, 1000, 1024, true> fx(prm);
+  ASSERT_EQ(fx.status, Status::kOk);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 10; ++i) pts.emplace_back(10.01 + 0.01 * i, 0.05, 3.05);  // one 0.2 m cell
+  pts.emplace_back(10.5, 0.05, 3.05);                                           // another cell
+  const InsertReport r = fx.insert(frame_from_world(pts, {0, 0, 1.9}));
+  EXPECT_EQ(r.stored_points, 2u);
+  EXPECT_EQ(r.downsampled, 9u);
+}
+
+}  // namespace
+}  // namespace skyray::test
