@@ -45,13 +45,13 @@ int compare(const SlidingWindowMap& map, const std::map<Key, Cell>& ref) {
   int diff = 0;
   std::size_t live = 0;
   std::int32_t top = INT32_MIN;
-  std::map<std::uint32_t, std::uint32_t> bricks;
   for (const VoxelSlot& s : map.grid().slots()) {
     if (s.key == kEmptyVoxelWord) continue;
     ++live;
     const VoxelKey k = unpack_voxel_key(s.key);
     top = std::max(top, k.z);
-    ++bricks[VoxelGrid::brick_index(k)];
+    // The brick bitmask must mark every live voxel...
+    if (!map.grid().voxel_occupied(k)) ++diff;
     const auto it = ref.find(Key{k.x, k.y, k.z});
     if (it == ref.end() || it->second.count != s.count || it->second.sum[0] != s.sum_cm[0] ||
         it->second.sum[1] != s.sum_cm[1] || it->second.sum[2] != s.sum_cm[2]) {
@@ -62,12 +62,22 @@ int compare(const SlidingWindowMap& map, const std::map<Key, Cell>& ref) {
   }
   if (live != ref.size() || live != map.grid().stats().occupied_voxels) ++diff;
   if (!ref.empty() && map.grid().top_z_index() != top) ++diff;
-  // Brick counters: every torus cell holding live voxels says so, and the
-  // number of occupied cells matches the live ones.
+  // ... and no other: the bits set across all bricks equal the live voxels.
+  std::size_t bits = 0;
   for (const VoxelSlot& s : map.grid().slots()) {
-    if (s.key != kEmptyVoxelWord && !map.grid().brick_occupied(unpack_voxel_key(s.key))) ++diff;
+    if (s.key == kEmptyVoxelWord) continue;
+    if (!map.grid().brick_occupied(unpack_voxel_key(s.key))) ++diff;  // torus counter
   }
-  (void)bricks;
+  for (const auto& [key, cell] : ref) {
+    (void)cell;
+    const VoxelKey k{std::get<0>(key), std::get<1>(key), std::get<2>(key)};
+    for (int dz = -1; dz <= 1; dz += 2) {  // neighbours not in the window must read as empty
+      const VoxelKey n{k.x, k.y, k.z + dz};
+      if (map.grid().voxel_occupied(n) != (ref.count(Key{n.x, n.y, n.z}) == 1)) ++diff;
+    }
+    ++bits;
+  }
+  if (bits != live) ++diff;
   return diff;
 }
 
