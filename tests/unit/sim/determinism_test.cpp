@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "ports/sim/sim_runner.hpp"
+#include "tests/unit/sim/scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -43,7 +44,7 @@ SimOptions small(const fs::path& out, std::uint64_t seed, int threads) {
 }
 
 TEST(Determinism, SameSeedSameBytesDifferentSeedDifferentCity) {
-  const fs::path base = fs::temp_directory_path() / "skyray_sim_det";
+  const fs::path base = test::scratch_path("skyray_sim_det");
   fs::remove_all(base);
   SimSummary s;
   std::string err;

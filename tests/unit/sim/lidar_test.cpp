@@ -11,6 +11,7 @@
 
 #include "ports/sim/city_builder.hpp"
 #include "ports/sim/lidar_sim.hpp"
+#include "tests/unit/sim/scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -94,7 +95,7 @@ TEST(LidarSim, NoiseFreePointsLieOnSceneSurfacesInEnu) {
   spec.seed = 3;
   spec.index = 70;
   spec.noise = false;
-  const fs::path file = fs::temp_directory_path() / "skyray_sim_frame.pcd";
+  const fs::path file = test::scratch_path("skyray_sim_frame.pcd");
   const LidarModel model = hdl32e_model();
   ASSERT_TRUE(write_pcd_binary(file.string(), simulate_lidar_frame(scene, rig, model, spec, &scratch)));
   const std::vector<PcdPoint> pts = read_pcd(file);

@@ -15,6 +15,7 @@
 #include "ports/sim/city_builder.hpp"
 #include "ports/sim/lidar_sim.hpp"
 #include "ports/sim/velodyne_pcap_writer.hpp"
+#include "tests/unit/sim/scratch_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -38,7 +39,7 @@ void check_model(const LidarModel& model, unsigned product_id) {
   const VehicleRig rig = VehicleRig::standard();
   QueryScratch scratch;
   scene.make_scratch(&scratch);
-  const fs::path file = fs::temp_directory_path() / ("skyray_sim_" + model.name + ".pcap");
+  const fs::path file = test::scratch_path("skyray_sim_" + model.name + ".pcap");
   VelodynePcapWriter w;
   ASSERT_TRUE(w.open(file.string(), model, 1275188580.0));
   std::vector<LidarPoint> first_points;
@@ -130,7 +131,7 @@ void check_with_hal(const LidarModel& model, hal::VelodyneModel hal_model, const
   const Scene scene = build_city(preset, 4, 10.0);
   QueryScratch scratch;
   scene.make_scratch(&scratch);
-  const fs::path file = fs::temp_directory_path() / ("skyray_sim_hal_" + model.name + ".pcap");
+  const fs::path file = test::scratch_path("skyray_sim_hal_" + model.name + ".pcap");
   VelodynePcapWriter w;
   ASSERT_TRUE(w.open(file.string(), model, 1275188580.0));
   std::vector<LidarPoint> pts;

@@ -19,6 +19,7 @@
 #include "ports/sim/gnss_sim.hpp"
 #include "ports/sim/rtklib_check.hpp"
 #include "ports/sim/sim_runner.hpp"
+#include "tests/unit/sim/scratch_dir.hpp"
 #include "tests/common/test_data.hpp"
 #include "tests/unit/sim/brute_force_visibility.hpp"
 
@@ -40,7 +41,7 @@ SimOptions gnss_only(const std::string& preset, double duration_s, bool noise, c
 }
 
 TEST(SimRealData, OpenNoiseFreeRtklibSppWithinHalfMetreEveryEpoch) {
-  const fs::path out = fs::temp_directory_path() / "skyray_sim_open";
+  const fs::path out = test::scratch_path("skyray_sim_open");
   fs::remove_all(out);
   SimSummary s;
   std::string err;
@@ -58,7 +59,7 @@ TEST(SimRealData, OpenNoiseFreeRtklibSppWithinHalfMetreEveryEpoch) {
 }
 
 TEST(SimRealData, DeepPresetIsHard) {
-  const fs::path out = fs::temp_directory_path() / "skyray_sim_deep";
+  const fs::path out = test::scratch_path("skyray_sim_deep");
   fs::remove_all(out);
   SimSummary s;
   std::string err;
@@ -139,7 +140,7 @@ std::map<std::string, std::string> tree(const fs::path& dir) {
 }
 
 TEST(SimRealData, GnssOutputIsDeterministic) {
-  const fs::path base = fs::temp_directory_path() / "skyray_sim_det_gnss";
+  const fs::path base = test::scratch_path("skyray_sim_det_gnss");
   fs::remove_all(base);
   SimSummary s;
   std::string err;
@@ -159,7 +160,7 @@ TEST(SimRealData, GnssOutputIsDeterministic) {
 // The folder must load with the project's own readers: strict dataset.yaml,
 // RINEX obs (one epoch per second, as many signals as nlos.csv rows), truth.
 TEST(SimRealData, DatasetLoadsWithProjectReaders) {
-  const fs::path out = fs::temp_directory_path() / "skyray_sim_load";
+  const fs::path out = test::scratch_path("skyray_sim_load");
   fs::remove_all(out);
   SimOptions o = gnss_only("medium", 10.0, true, out);
   o.lidar = true;
