@@ -21,13 +21,32 @@ elseif(NOT CMAKE_CROSSCOMPILING)
 endif()
 target_include_directories(skyray_ports PUBLIC ${PROJECT_SOURCE_DIR})
 
+if(NOT CMAKE_CROSSCOMPILING)
+  add_subdirectory(sim)  # host-only scenario simulator (libccd)
+endif()
+# POSIX byte ports (serial, UDP, files, pcap replay): host and aarch64 Linux builds.
+add_subdirectory(posix)
+
 # Every ports/cli/*.cpp is part of the CLI; commands register themselves.
 file(GLOB SKYRAY_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+if(NOT yaml-cpp_FOUND)
+  # `skyray live` reads live.yaml with yaml-cpp; cross builds without it have no live command.
+  list(FILTER SKYRAY_CLI_SOURCES EXCLUDE REGEX "/live_command\\.cpp$")
+endif()
 add_executable(skyray ${SKYRAY_CLI_SOURCES})
 target_link_libraries(skyray PRIVATE skyray_ports skyray_hal)
 if(TARGET skyray_dataset)
   target_link_libraries(skyray PRIVATE skyray_dataset)
 endif()
+if(TARGET skyray_sim)
+  target_link_libraries(skyray PRIVATE skyray_sim)
+  target_compile_definitions(skyray PRIVATE SKYRAY_HAVE_SIM)
+endif()
+if(TARGET skyray_posix)
+  target_link_libraries(skyray PRIVATE skyray_posix)
+endif()
 skyray_target_options(skyray)
 set_target_properties(skyray PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-add_subdirectory(sim)
+
+# ECU path host tools (rinex_to_ubx, ubx_replay, memory_layout).
+add_subdirectory(tools)

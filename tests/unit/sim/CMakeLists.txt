@@ -1,3 +1,6 @@
+if(NOT TARGET skyray_sim)
+  return()  # host-only (libccd); absent in cross builds
+endif()
 skyray_add_gtest(sim_geometry_test SOURCES geometry_test.cpp LIBS skyray_sim LABELS unit)
 skyray_add_gtest(sim_visibility_test SOURCES visibility_test.cpp LIBS skyray_sim LABELS unit)
 skyray_add_gtest(sim_determinism_test SOURCES determinism_test.cpp LIBS skyray_sim LABELS unit)
