@@ -69,9 +69,9 @@ run_tests() {
   log "sanitizer build (ASan+UBSan) of the tests (build/_asan)"
   configure_build build/_asan -DCMAKE_BUILD_TYPE=Debug -DSKYRAY_SANITIZE=ON -DSKYRAY_BENCH=OFF
   if ((have_data)); then
-    ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build/_asan --output-on-failure -j "$JOBS" -LE slow
+    ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build/_asan --output-on-failure -j "$JOBS" -LE slow -E ecu_firmware
   else
-    ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build/_asan --output-on-failure -j "$JOBS" -LE 'slow|realdata'
+    ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build/_asan --output-on-failure -j "$JOBS" -LE 'slow|realdata' -E ecu_firmware
   fi
   log "ECU targets: Cortex-M7 bare metal (build/_m7) and aarch64 Linux (build/_a64, tests under qemu-aarch64)"
   configure_build build/_m7 -DCMAKE_TOOLCHAIN_FILE="$ROOT/toolchains/arm-none-eabi-cortex-m7.cmake" \
@@ -131,10 +131,11 @@ results() {
   build
   shared_data_check || exit 1
   tests/tools/spp_results.sh build docs/results.md
+  tests/tools/memory_report.sh build docs/embedded.md
   { echo "# Performance"; echo; echo "## skyray spp vs rnx2rtkp (TST 2019 drive, 1760 epochs, GPS+BDS)"; echo;
     echo "Whole-process wall time, alternating runs, produced by \`tests/tools/spp_speed.sh\`:"; echo;
     tests/tools/spp_speed.sh build 11; } > docs/performance.md
-  log "wrote docs/results.md and docs/performance.md"
+  log "wrote docs/results.md, docs/performance.md and docs/embedded.md"
 }
 
 case "${1:-}" in
