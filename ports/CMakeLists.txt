@@ -25,6 +25,12 @@ if(NOT CMAKE_CROSSCOMPILING)
   add_subdirectory(sim)  # host-only scenario simulator (libccd)
 endif()
 
+# LiDAR-aided pipeline on the host: dataset readers, run driver, reports.
+if(TARGET skyray_pipeline AND TARGET skyray_dataset)
+  add_subdirectory(lidar_io)
+  add_subdirectory(report)
+endif()
+
 # Every ports/cli/*.cpp is part of the CLI; commands register themselves.
 file(GLOB SKYRAY_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(skyray ${SKYRAY_CLI_SOURCES})
@@ -35,6 +41,9 @@ endif()
 if(TARGET skyray_sim)
   target_link_libraries(skyray PRIVATE skyray_sim)
   target_compile_definitions(skyray PRIVATE SKYRAY_HAVE_SIM)
+endif()
+if(TARGET skyray_report)
+  target_link_libraries(skyray PRIVATE skyray_report)
 endif()
 skyray_target_options(skyray)
 set_target_properties(skyray PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

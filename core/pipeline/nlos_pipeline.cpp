@@ -1,0 +1,142 @@
+#include "core/pipeline/nlos_pipeline.hpp"
+
+#include <cmath>
+
+#include "core/map/ray_frame.hpp"
+#include "core/pipeline/nlos_classifier.hpp"
+
+namespace skyray {
+
+Status NlosPipeline::init(const PipelineParams& params, const MapStorageView& storage,
+                          const PipelineSensors& sensors) {
+  params_ = params;
+  sensors_ = sensors;
+  if (!(params.k_w > 0.0) || !(params.k_w <= 1.0) || !(params.max_delay_m > 0.0)) return Status::kInvalidArgument;
+  const Status s = map_.init(params.map, storage);
+  if (s != Status::kOk) return s;
+  for (SppSolver& solver : solvers_) solver = SppSolver(params.spp);
+  odo_hint_ = att_hint_ = 1;
+  have_prev_ = false;
+  return Status::kOk;
+}
+
+InsertReport NlosPipeline::insert_frame(double t_s, Span<const LidarPoint> points, double* extrapolated_s) {
+  const InterpolatedPose pose = interpolate_pose(sensors_.odometry, t_s, &odo_hint_);
+  if (extrapolated_s != nullptr) *extrapolated_s = pose.extrapolated_s;
+  if (pose.status != Status::kOk) {
+    InsertReport r;
+    r.status = pose.status;
+    return r;
+  }
+  LidarFrameInput in;
+  in.points = points;
+  in.q_map_lidar = pose.q;
+  in.t_map_lidar_m = pose.t_m;
+  return map_.insert_frame(in);
+}
+
+void NlosPipeline::classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx_ecef_m,
+                            Span<const OracleLabel> oracle, EpochOutput* out) {
+  const double t_s = epoch.time.to_seconds();
+  const InterpolatedPose att = interpolate_pose(sensors_.attitude, t_s, &att_hint_);
+  const InterpolatedPose odo = interpolate_pose(sensors_.odometry, t_s, &odo_hint_);
+  out->attitude_extrapolated_s = att.extrapolated_s;
+  out->pose_extrapolated_s = odo.extrapolated_s;
+  out->extrapolation_warning =
+      att.extrapolated_s > params_.max_extrapolation_s || odo.extrapolated_s > params_.max_extrapolation_s;
+
+  RayFrameInputs rin;
+  rin.q_enu_body = att.q;
+  rin.q_body_lidar = sensors_.q_body_lidar;
+  rin.lidar_in_body_m = sensors_.lidar_in_body_m;
+  rin.antenna_in_body_m = sensors_.antenna_in_body_m;
+  rin.q_map_lidar = odo.q;
+  rin.t_map_lidar_m = odo.t_m;
+  const Result<RayFrame> frame = make_ray_frame(rin);
+  const bool can_march = att.status == Status::kOk && odo.status == Status::kOk && frame.ok();
+  if (!can_march) out->status = frame.ok() ? Status::kNotFound : frame.status();
+
+  const Geodetic origin = ecef_to_geodetic(approx_ecef_m);
+  const RayMarcher marcher(map_);
+  const SppSolution& wls = out->sol[static_cast<int>(Method::kWls)];
+  for (int i = 0; i < out->n; ++i) {
+    SatVerdict& v = out->sats[i];
+    v = SatVerdict();
+    v.sat = epoch.sats[i].sat;
+    v.cn0_dbhz = epoch.sats[i].sig[0].cn0_dbhz;
+    const Eigen::Vector3d sat_pos = wls.sats[i].sat_pos_ecef_m;
+    if (wls.sats[i].use == SatUse::kNoEphemeris || sat_pos.norm() < 1e6) {
+      v.cls = SatClass::kNoEphemeris;
+      continue;
+    }
+    v.azel = line_of_sight_az_el(origin, (sat_pos - approx_ecef_m).normalized());
+    if (v.azel.el_rad < params_.spp.elevation_mask_rad) {
+      v.cls = SatClass::kBelowMask;
+      continue;
+    }
+    if (!can_march) {
+      v.cls = SatClass::kLosDefault;
+      continue;
+    }
+    const OracleLabel label = oracle.empty() ? OracleLabel::kUnknown : oracle[static_cast<std::size_t>(i)];
+    RayVerdict r;
+    if (label == OracleLabel::kClear) r.cls = SatClass::kLos;
+    else if (label == OracleLabel::kBlocked)
+      r = classify_blocked(marcher, map_, frame.value().antenna_map_m, frame.value().r_map_enu, v.azel.az_rad,
+                           v.azel.el_rad, params_);
+    else
+      r = classify_ray(marcher, map_, frame.value().antenna_map_m, frame.value().r_map_enu, v.azel.az_rad,
+                       v.azel.el_rad, params_);
+    v.cls = r.status == Status::kOk ? r.cls : SatClass::kLosDefault;
+    v.outcome = r.outcome;
+    v.has_delay = r.has_delay;
+    v.delay_m = r.delay_m;
+    if (is_nlos(v.cls)) ++out->n_nlos;
+    if (v.cls == SatClass::kNlosCorrected) ++out->n_corrected;
+  }
+}
+
+Status NlosPipeline::process_epoch(const ObsEpoch& epoch, const NavView& nav, Span<const OracleLabel> oracle,
+                                   EpochOutput* out) {
+  out->status = Status::kOk;
+  out->n_nlos = out->n_corrected = 0;
+  out->n = epoch.n < kMaxObsPerEpoch ? epoch.n : kMaxObsPerEpoch;
+  if (!oracle.empty() && oracle.size() != static_cast<std::size_t>(epoch.n)) return Status::kInvalidArgument;
+  const std::size_t n = static_cast<std::size_t>(out->n);
+
+  // Step 3: the all-satellite WLS is both the `wls` method and the approximate
+  // position; without it the previous fix stands in.
+  SppSolution& wls = out->sol[static_cast<int>(Method::kWls)];
+  solvers_[0].solve(epoch, nav, Span<const MeasurementAdjust>(), &wls);
+  out->have_approx = wls.converged || have_prev_;
+  const Eigen::Vector3d approx = wls.converged ? wls.pos_ecef_m : prev_ecef_m_;
+  if (out->have_approx) {
+    classify(epoch, approx, oracle, out);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      out->sats[i] = SatVerdict();
+      out->sats[i].sat = epoch.sats[i].sat;
+      out->sats[i].cn0_dbhz = epoch.sats[i].sig[0].cn0_dbhz;
+      out->sats[i].cls = wls.sats[i].use == SatUse::kNoEphemeris ? SatClass::kNoEphemeris : SatClass::kLosDefault;
+    }
+  }
+  for (int m = 1; m < kNumMethods; ++m) {
+    for (std::size_t i = 0; i < n; ++i)
+      adjust_[i] = method_adjust(static_cast<Method>(m), out->sats[i].cls, out->sats[i].delay_m, params_.k_w);
+    solvers_[m].solve(epoch, nav, Span<const MeasurementAdjust>(adjust_, n), &out->sol[m]);
+  }
+  for (int m = 0; m < kNumMethods; ++m)
+    for (std::size_t i = 0; i < n; ++i)
+      out->sats[i].weight[m] = out->sol[m].sats[i].use == SatUse::kUsed ? out->sol[m].sats[i].weight : 0.0;
+  const SppSolution& best = out->sol[static_cast<int>(Method::kCrWls)];
+  if (best.converged) {
+    prev_ecef_m_ = best.pos_ecef_m;
+    have_prev_ = true;
+  } else if (wls.converged) {
+    prev_ecef_m_ = wls.pos_ecef_m;
+    have_prev_ = true;
+  }
+  return out->status;
+}
+
+}  // namespace skyray

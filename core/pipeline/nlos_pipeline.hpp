@@ -1,0 +1,94 @@
+// The 3D-LiDAR-aided positioning pipeline, one GNSS epoch at a time
+// (Wen & Hsu, section III-V):
+//   1. the host inserts every LiDAR frame with time <= t (insert_frame): the
+//      pose of L comes from the odometry track, interpolated to the frame time;
+//   2. attitude (B -> ENU, slerp) and odometry pose at t give the antenna
+//      position and the ENU -> map rotation (core/map/ray_frame.hpp, eq. 1-2);
+//   3. an approximate position (all-satellite WLS, else the previous fix)
+//      gives each satellite's azimuth/elevation;
+//   4. each satellite's ray is marched (Alg. 2) and, when blocked, a reflector
+//      searched (Alg. 3): LOS / LOS_DEFAULT / NLOS_CORRECTED / NLOS_DEWEIGHTED;
+//   5. the four methods (method_adjust.hpp) are solved from that one pass.
+// Memory: the map lives in the caller's storage; the odometry and attitude
+// tracks are caller-owned spans; everything else is inside this object.
+// No heap, no I/O.
+#pragma once
+#include <cstdint>
+
+#include "core/common/span.hpp"
+#include "core/geo/wgs84.hpp"
+#include "core/map/lidar_frame.hpp"
+#include "core/map/ray_marcher.hpp"
+#include "core/map/sliding_window_map.hpp"
+#include "core/pipeline/method_adjust.hpp"
+#include "core/pipeline/pipeline_params.hpp"
+#include "core/pipeline/pose_interpolation.hpp"
+#include "core/pipeline/sat_class.hpp"
+#include "core/solver/spp_solver.hpp"
+
+namespace skyray {
+
+struct PipelineSensors {
+  Span<const TimedPose> odometry;  ///< pose of L in the odometry (= map) frame
+  Span<const TimedPose> attitude;  ///< rotation B -> ENU (translation unused)
+  Eigen::Quaterniond q_body_lidar = Eigen::Quaterniond::Identity();  ///< L -> B
+  Eigen::Vector3d lidar_in_body_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d antenna_in_body_m = Eigen::Vector3d::Zero();
+};
+
+/// Oracle labels per measurement of an epoch (nlos.csv `los`).
+enum class OracleLabel : std::int8_t { kUnknown = -1, kBlocked = 0, kClear = 1 };
+
+struct SatVerdict {
+  SatId sat;
+  AzEl azel;
+  double cn0_dbhz = 0.0;
+  SatClass cls = SatClass::kNoEphemeris;
+  RayOutcome outcome = RayOutcome::kLos;
+  bool has_delay = false;
+  double delay_m = 0.0;
+  double weight[kNumMethods] = {0, 0, 0, 0};  ///< weight used by each method (0 = not used)
+};
+
+struct EpochOutput {
+  Status status = Status::kOk;        ///< kOk; else why no classification was possible
+  bool have_approx = false;           ///< an approximate position existed (else every sat is LOS by default)
+  double attitude_extrapolated_s = 0.0;
+  double pose_extrapolated_s = 0.0;
+  bool extrapolation_warning = false; ///< either exceeded params.max_extrapolation_s
+  int n = 0;
+  SatVerdict sats[kMaxObsPerEpoch];
+  SppSolution sol[kNumMethods];
+  std::uint32_t n_nlos = 0, n_corrected = 0;
+};
+
+class NlosPipeline {
+ public:
+  Status init(const PipelineParams& params, const MapStorageView& storage, const PipelineSensors& sensors);
+  const PipelineParams& params() const { return params_; }
+  const SlidingWindowMap& map() const { return map_; }
+
+  /// One LiDAR sweep taken at t_s (points in L). Its pose is interpolated from
+  /// the odometry track; extrapolated_s (may be null) reports the distance outside it.
+  InsertReport insert_frame(double t_s, Span<const LidarPoint> points, double* extrapolated_s = nullptr);
+
+  /// Classifies the epoch's satellites and solves the four methods. `oracle`
+  /// is empty or has epoch.n labels; known labels replace the map's decision.
+  Status process_epoch(const ObsEpoch& epoch, const NavView& nav, Span<const OracleLabel> oracle, EpochOutput* out);
+
+ private:
+  void classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx_ecef_m, Span<const OracleLabel> oracle,
+                EpochOutput* out);
+
+  PipelineParams params_;
+  PipelineSensors sensors_;
+  SlidingWindowMap map_;
+  SppSolver solvers_[kNumMethods] = {SppSolver(SppOptions()), SppSolver(SppOptions()), SppSolver(SppOptions()),
+                                     SppSolver(SppOptions())};
+  MeasurementAdjust adjust_[kMaxObsPerEpoch];
+  std::size_t odo_hint_ = 1, att_hint_ = 1;
+  bool have_prev_ = false;
+  Eigen::Vector3d prev_ecef_m_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace skyray

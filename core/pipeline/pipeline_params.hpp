@@ -1,0 +1,52 @@
+// Every parameter of the LiDAR-aided positioning pipeline in one struct: the
+// map (core/map/map_params.hpp), the NLOS handling of docs/algorithms.md
+// sections 2-4 and the solver settings shared by the four methods.
+// Two presets: paper() follows Wen & Hsu literally (nearest-candidate
+// reflector, no carving, no unobserved-space reasoning, K_w = 0.75, eq. 11),
+// skyray() adds the project's improvements. The host loads overrides from YAML.
+#pragma once
+#include <cstdint>
+
+#include "core/map/map_params.hpp"
+#include "core/solver/spp_solver.hpp"
+
+namespace skyray {
+
+enum class PipelineMode : std::uint8_t { kPaper, kSkyray };
+
+struct PipelineParams {
+  PipelineMode mode = PipelineMode::kSkyray;
+  MapParams map;
+  /// Weight factor of a de-weighted NLOS measurement (paper eq. 11, K_w).
+  double k_w = 0.75;
+  /// Attitude/pose interpolation: extrapolating farther than this is reported [s]
+  /// (dataset-format.md "says so when it must extrapolate more than 0.1 s").
+  double max_extrapolation_s = 0.1;
+  /// A ray that starts above the map's highest occupied voxel (it leaves the top
+  /// within this many march steps) is LOS by default: the map holds nothing that
+  /// could have blocked it, so the verdict carries no evidence [-].
+  std::uint32_t los_default_max_steps = 2;
+  /// Largest accepted NLOS delay correction; larger reflector delays de-weight instead [m].
+  double max_delay_m = 150.0;
+  /// Solver options shared by the four methods (goGPS weighting, Wen's R-WLS curve).
+  SppOptions spp;
+
+  static PipelineParams skyray_mode() {
+    PipelineParams p;
+    p.mode = PipelineMode::kSkyray;
+    p.map.reflector_rule = ReflectorRule::kSpecular;
+    p.spp.weighting = WeightingMode::kGoGps;
+    p.spp.gate = GateMode::kNone;
+    p.spp.gogps = GoGpsParams::wen_rwls();
+    return p;
+  }
+  static PipelineParams paper_mode() {
+    PipelineParams p = skyray_mode();
+    p.mode = PipelineMode::kPaper;
+    p.map = MapParams::paper();
+    p.k_w = 0.75;
+    return p;
+  }
+};
+
+}  // namespace skyray

@@ -1,0 +1,95 @@
+// skyray run: a dataset folder through the 3D-LiDAR-aided pipeline, four methods
+// from one pass (docs/cli.md; library: ports/report/run_driver.hpp).
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "core/pipeline/method_adjust.hpp"
+#include "ports/cli/command_registry.hpp"
+#include "ports/lidar_io/pipeline_config.hpp"
+#include "ports/report/run_driver.hpp"
+
+namespace skyray::cli {
+namespace {
+
+int run_usage(const char* msg) {
+  if (msg != nullptr) std::fprintf(stderr, "skyray run: %s\n", msg);
+  std::fprintf(stderr,
+               "usage: skyray run <dataset-dir> [--methods all|wls,wls-ne,r-wls,cr-wls] [--odometry file]\n"
+               "                  [--mode skyray|paper] [--nlos-oracle nlos.csv] [--config params.yaml] --out <run-dir>\n");
+  return 2;
+}
+
+bool parse_methods(const std::string& s, bool methods[4]) {
+  if (s == "all") {
+    for (int m = 0; m < 4; ++m) methods[m] = true;
+    return true;
+  }
+  for (int m = 0; m < 4; ++m) methods[m] = false;
+  std::size_t p = 0;
+  while (p <= s.size()) {
+    const std::size_t q = s.find(',', p);
+    const std::string w = s.substr(p, q == std::string::npos ? std::string::npos : q - p);
+    bool known = false;
+    for (int m = 0; m < 4; ++m)
+      if (w == method_name(static_cast<Method>(m))) methods[m] = known = true;
+    if (!known) return false;
+    if (q == std::string::npos) break;
+    p = q + 1;
+  }
+  return true;
+}
+
+}  // namespace
+
+int run_run(int argc, char** argv) {
+  ports::RunOptions opt;
+  std::string mode = "skyray", config, methods = "all";
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (a == "--out" && has_value) opt.out_dir = argv[++i];
+    else if (a == "--mode" && has_value) mode = argv[++i];
+    else if (a == "--methods" && has_value) methods = argv[++i];
+    else if (a == "--nlos-oracle" && has_value) opt.nlos_oracle = argv[++i];
+    else if (a == "--config" && has_value) config = argv[++i];
+    else if (a == "--odometry" && has_value) {
+      if (std::strcmp(argv[++i], "file") != 0) return run_usage("--odometry builtin is not implemented yet; use file");
+    } else if (!a.empty() && a[0] == '-') return run_usage(("unknown option or missing value: " + a).c_str());
+    else if (opt.dataset_dir.empty()) opt.dataset_dir = a;
+    else return run_usage("one dataset folder only");
+  }
+  if (opt.dataset_dir.empty()) return run_usage("needs a dataset folder");
+  if (opt.out_dir.empty()) return run_usage("--out is required");
+  if (mode == "paper") opt.params = PipelineParams::paper_mode();
+  else if (mode == "skyray") opt.params = PipelineParams::skyray_mode();
+  else return run_usage("--mode is skyray or paper");
+  if (!parse_methods(methods, opt.methods)) return run_usage("--methods is all or a list of wls,wls-ne,r-wls,cr-wls");
+  if (!config.empty()) {
+    ports::ParseError pe;
+    if (!ports::load_pipeline_config(config, &opt.params, &opt.capacity, &pe)) {
+      std::fprintf(stderr, "skyray run: %s\n", pe.to_string().c_str());
+      return 2;
+    }
+  }
+  ports::RunSummary s;
+  std::string err;
+  if (!ports::run_dataset(opt, &s, &err)) {
+    std::fprintf(stderr, "skyray run: %s\n", err.c_str());
+    return 2;
+  }
+  std::fprintf(stderr, "skyray run: %d epochs, %d frames, %lld sats classified (%lld NLOS, %lld corrected, %lld LOS by default), "
+               "map %.1f MB, %.1f s -> %s\n",
+               s.epochs, s.frames_inserted, s.sats_classified, s.nlos, s.corrected, s.los_default,
+               static_cast<double>(s.map_bytes) / 1e6, s.seconds, opt.out_dir.c_str());
+  for (int m = 0; m < 4; ++m)
+    if (opt.methods[m]) std::fprintf(stderr, "  %-7s solved %d/%d\n", method_name(static_cast<Method>(m)), s.solved[m], s.epochs);
+  if (s.extrapolation_warnings > 0)
+    std::fprintf(stderr, "skyray run: warning: %d times attitude/pose were extrapolated more than %.2f s\n",
+                 s.extrapolation_warnings, opt.params.max_extrapolation_s);
+  return 0;
+}
+
+SKYRAY_REGISTER_COMMAND("run", "run <dataset-dir> [--methods all|wls,wls-ne,r-wls,cr-wls] [--mode skyray|paper] [--nlos-oracle nlos.csv] [--config params.yaml] --out <run-dir>", run_run);
+
+}  // namespace skyray::cli

@@ -1,0 +1,36 @@
+// Host-side owner of a SlidingWindowMap's memory, sized at start-up from the
+// run's capacities (allocated once; the core never allocates).
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/map/sliding_window_map.hpp"
+
+namespace skyray::ports {
+
+struct MapCapacity {
+  std::uint32_t frames = 200;             ///< N_sw (paper)
+  std::uint32_t points_per_frame = 80000; ///< HDL-32E sweep ~ 60-70 k returns
+  std::uint32_t grid_slots = 1u << 21;    ///< power of two
+  std::uint32_t brick_slots = 1u << 16;   ///< power of two
+};
+
+class MapArena {
+ public:
+  explicit MapArena(const MapCapacity& c);
+  MapStorageView view();
+  std::size_t bytes() const;
+
+ private:
+  static std::uint32_t pow2(std::uint32_t x);
+  MapCapacity cap_;
+  std::vector<FrameRecord> frames_;
+  std::vector<PackedPoint> points_;
+  std::vector<VoxelSlot> slots_;
+  std::vector<std::uint32_t> bricks_;
+  std::vector<BrickSlot> brick_slots_;
+  std::vector<ScratchEntry> group_table_;
+  std::vector<std::uint32_t> group_used_;
+};
+
+}  // namespace skyray::ports

@@ -1,0 +1,107 @@
+#include "ports/lidar_io/pipeline_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace skyray::ports {
+namespace {
+
+template <typename T>
+bool get(const YAML::Node& n, const std::string& file, const std::string& key, T* out, ParseError* err) {
+  try {
+    *out = n.as<T>();
+  } catch (const YAML::Exception&) {
+    return fail(err, file, n.Mark().line + 1, key, "wrong type");
+  }
+  return true;
+}
+
+}  // namespace
+
+bool parse_pipeline_config(const std::string& yaml_text, const std::string& name, PipelineParams* params,
+                           MapCapacity* cap, ParseError* err) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    return fail(err, name, e.mark.line + 1, "", e.msg);
+  }
+  if (root.IsNull()) return true;
+  if (!root.IsMap()) return fail(err, name, 1, "", "expected a mapping");
+  if (root["mode"]) {
+    std::string m;
+    if (!get(root["mode"], name, "mode", &m, err)) return false;
+    if (m == "paper") *params = PipelineParams::paper_mode();
+    else if (m == "skyray") *params = PipelineParams::skyray_mode();
+    else return fail(err, name, root["mode"].Mark().line + 1, "mode", "skyray or paper");
+  }
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    const YAML::Node& v = kv.second;
+    const long line = v.Mark().line + 1;
+    double d = 0.0;
+    if (key == "mode") continue;
+    if (key == "k_w") {
+      if (!get(v, name, key, &params->k_w, err)) return false;
+      if (!(params->k_w > 0.0 && params->k_w <= 1.0)) return fail(err, name, line, key, "must be in (0, 1]");
+    } else if (key == "max_delay_m") {
+      if (!get(v, name, key, &params->max_delay_m, err)) return false;
+    } else if (key == "elevation_mask_deg") {
+      if (!get(v, name, key, &d, err)) return false;
+      params->spp.elevation_mask_rad = d * 3.14159265358979323846 / 180.0;
+    } else if (key == "map" && v.IsMap()) {
+      MapParams& m = params->map;
+      for (const auto& mk : v) {
+        const std::string k = mk.first.as<std::string>();
+        const YAML::Node& x = mk.second;
+        bool ok = true;
+        if (k == "voxel_size_m") ok = get(x, name, k, &m.voxel_size_m, err);
+        else if (k == "step_m") ok = get(x, name, k, &m.step_m, err);
+        else if (k == "max_distance_m") ok = get(x, name, k, &m.max_distance_m, err);
+        else if (k == "count_threshold") ok = get(x, name, k, &m.count_threshold, err);
+        else if (k == "azimuth_res_deg") ok = get(x, name, k, &m.azimuth_res_deg, err);
+        else if (k == "carving") ok = get(x, name, k, &m.carving, err);
+        else if (k == "unobserved_outcome") ok = get(x, name, k, &m.unobserved_outcome, err);
+        else if (k == "require_facing") ok = get(x, name, k, &m.require_facing, err);
+        else if (k == "reflector_rule" || k == "delay_model") {
+          std::string s;
+          ok = get(x, name, k, &s, err);
+          if (ok && s == "closest") m.reflector_rule = ReflectorRule::kClosest;
+          else if (ok && s == "specular") m.reflector_rule = ReflectorRule::kSpecular;
+          else if (ok && s == "general") m.delay_model = DelayModel::kGeneral;
+          else if (ok && s == "paper_eq6") m.delay_model = DelayModel::kPaperEq6;
+          else if (ok) return fail(err, name, x.Mark().line + 1, k, "unknown value " + s);
+        } else return fail(err, name, x.Mark().line + 1, "map." + k, "unknown key");
+        if (!ok) return false;
+      }
+    } else if (key == "capacity" && v.IsMap()) {
+      for (const auto& ck : v) {
+        const std::string k = ck.first.as<std::string>();
+        const YAML::Node& x = ck.second;
+        bool ok = true;
+        if (k == "frames") ok = get(x, name, k, &cap->frames, err);
+        else if (k == "points_per_frame") ok = get(x, name, k, &cap->points_per_frame, err);
+        else if (k == "grid_slots") ok = get(x, name, k, &cap->grid_slots, err);
+        else if (k == "brick_slots") ok = get(x, name, k, &cap->brick_slots, err);
+        else return fail(err, name, x.Mark().line + 1, "capacity." + k, "unknown key");
+        if (!ok) return false;
+      }
+      if (cap->frames == 0 || cap->points_per_frame == 0) return fail(err, name, line, key, "capacities must be > 0");
+    } else {
+      return fail(err, name, line, key, "unknown key");
+    }
+  }
+  return true;
+}
+
+bool load_pipeline_config(const std::string& path, PipelineParams* params, MapCapacity* cap, ParseError* err) {
+  std::ifstream f(path);
+  if (!f) return fail(err, path, 0, "", "cannot open");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parse_pipeline_config(ss.str(), path, params, cap, err);
+}
+
+}  // namespace skyray::ports

@@ -1,0 +1,182 @@
+#include "ports/lidar_io/point_file_reader.hpp"
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "ports/common/fixed_fields.hpp"
+
+namespace skyray::ports {
+namespace {
+
+bool slurp(const std::string& path, std::string* bytes, ParseError* err) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) return fail(err, path, 0, "", "cannot open");
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  *bytes = ss.str();
+  return true;
+}
+
+float load_f32_le(const char* p) {
+  std::uint32_t u = 0;
+  for (int k = 3; k >= 0; --k) u = (u << 8) | static_cast<std::uint8_t>(p[k]);
+  float v = 0.0f;
+  std::memcpy(&v, &u, sizeof v);
+  return v;
+}
+
+std::vector<std::string> words(const std::string& line) {
+  std::vector<std::string> w;
+  std::istringstream is(line);
+  std::string s;
+  while (is >> s) w.push_back(s);
+  return w;
+}
+
+}  // namespace
+
+bool parse_pcd(const std::string& bytes, const std::string& name, std::vector<LidarPoint>* out, ParseError* err) {
+  out->clear();
+  std::vector<std::string> fields;
+  std::vector<long> sizes, counts;
+  std::vector<char> types;
+  long points = -1;
+  std::string data;
+  std::size_t pos = 0;
+  long line_no = 0;
+  // Header: one keyword per line up to DATA (PCD v0.7 spec, section "file format").
+  while (pos < bytes.size() && data.empty()) {
+    std::size_t eol = bytes.find('\n', pos);
+    if (eol == std::string::npos) eol = bytes.size();
+    std::string line = bytes.substr(pos, eol - pos);
+    pos = eol + 1;
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    const std::vector<std::string> w = words(line);
+    if (w.empty()) continue;
+    const std::string& key = w[0];
+    auto numbers = [&](std::vector<long>* v) {
+      for (std::size_t k = 1; k < w.size(); ++k) {
+        long x = 0;
+        if (!parse_int(w[k], &x) || x <= 0) return fail(err, name, line_no, key, "not a positive integer: " + w[k]);
+        v->push_back(x);
+      }
+      return true;
+    };
+    if (key == "FIELDS") fields.assign(w.begin() + 1, w.end());
+    else if (key == "SIZE") { if (!numbers(&sizes)) return false; }
+    else if (key == "COUNT") { if (!numbers(&counts)) return false; }
+    else if (key == "TYPE") {
+      for (std::size_t k = 1; k < w.size(); ++k) types.push_back(w[k].empty() ? '?' : w[k][0]);
+    } else if (key == "POINTS") {
+      if (w.size() != 2 || !parse_int(w[1], &points) || points < 0)
+        return fail(err, name, line_no, "POINTS", "not a count");
+    } else if (key == "DATA") {
+      if (w.size() != 2) return fail(err, name, line_no, "DATA", "missing kind");
+      data = w[1];
+    }
+  }
+  if (data.empty()) return fail(err, name, line_no, "DATA", "no DATA line in the header");
+  if (counts.empty()) counts.assign(fields.size(), 1);
+  if (fields.empty() || sizes.size() != fields.size() || types.size() != fields.size() ||
+      counts.size() != fields.size())
+    return fail(err, name, line_no, "FIELDS", "FIELDS, SIZE, TYPE and COUNT disagree in length");
+  if (points < 0) return fail(err, name, line_no, "POINTS", "missing");
+  int ix[3] = {-1, -1, -1};
+  long offset[3] = {0, 0, 0};
+  long column[3] = {0, 0, 0};
+  long stride = 0, ncol = 0;
+  for (std::size_t k = 0; k < fields.size(); ++k) {
+    for (int a = 0; a < 3; ++a) {
+      if (fields[k] == std::string(1, static_cast<char>('x' + a))) {
+        if (types[k] != 'F' || sizes[k] != 4) return fail(err, name, line_no, fields[k], "x y z must be F 4");
+        ix[a] = static_cast<int>(k);
+        offset[a] = stride;
+        column[a] = ncol;
+      }
+    }
+    stride += sizes[k] * counts[k];
+    ncol += counts[k];
+  }
+  for (int a = 0; a < 3; ++a)
+    if (ix[a] < 0) return fail(err, name, line_no, "FIELDS", "needs x y z");
+  out->reserve(static_cast<std::size_t>(points));
+  if (data == "binary") {
+    const std::size_t need = static_cast<std::size_t>(points) * static_cast<std::size_t>(stride);
+    if (bytes.size() < pos || bytes.size() - pos < need)
+      return fail(err, name, 0, "DATA", "binary payload shorter than POINTS x point size (byte " +
+                                            std::to_string(bytes.size()) + ")");
+    for (long i = 0; i < points; ++i) {
+      const char* p = bytes.data() + pos + static_cast<std::size_t>(i * stride);
+      LidarPoint q;
+      q.x_m = load_f32_le(p + offset[0]);
+      q.y_m = load_f32_le(p + offset[1]);
+      q.z_m = load_f32_le(p + offset[2]);
+      out->push_back(q);
+    }
+    return true;
+  }
+  if (data == "ascii") {
+    long read = 0;
+    while (pos < bytes.size() && read < points) {
+      std::size_t eol = bytes.find('\n', pos);
+      if (eol == std::string::npos) eol = bytes.size();
+      const std::vector<std::string> w = words(bytes.substr(pos, eol - pos));
+      pos = eol + 1;
+      ++line_no;
+      if (w.empty()) continue;
+      if (static_cast<long>(w.size()) < ncol) return fail(err, name, line_no, "DATA", "too few values");
+      double v[3];
+      for (int a = 0; a < 3; ++a)
+        if (!parse_real(w[static_cast<std::size_t>(column[a])], &v[a]))
+          return fail(err, name, line_no, fields[static_cast<std::size_t>(ix[a])], "not a number");
+      LidarPoint q;
+      q.x_m = static_cast<float>(v[0]);
+      q.y_m = static_cast<float>(v[1]);
+      q.z_m = static_cast<float>(v[2]);
+      out->push_back(q);
+      ++read;
+    }
+    if (read != points) return fail(err, name, line_no, "POINTS", "fewer ascii rows than POINTS");
+    return true;
+  }
+  return fail(err, name, line_no, "DATA", "unsupported kind '" + data + "' (ascii or binary)");
+}
+
+bool read_pcd(const std::string& path, std::vector<LidarPoint>* out, ParseError* err) {
+  std::string bytes;
+  if (!slurp(path, &bytes, err)) return false;
+  return parse_pcd(bytes, path, out, err);
+}
+
+bool read_kitti_bin(const std::string& path, std::vector<LidarPoint>* out, ParseError* err) {
+  std::string bytes;
+  if (!slurp(path, &bytes, err)) return false;
+  out->clear();
+  if (bytes.size() % 16 != 0)
+    return fail(err, path, 0, "", "size " + std::to_string(bytes.size()) + " is not a multiple of 16 bytes");
+  out->reserve(bytes.size() / 16);
+  for (std::size_t i = 0; i + 16 <= bytes.size(); i += 16) {
+    LidarPoint q;
+    q.x_m = load_f32_le(bytes.data() + i);
+    q.y_m = load_f32_le(bytes.data() + i + 4);
+    q.z_m = load_f32_le(bytes.data() + i + 8);
+    out->push_back(q);
+  }
+  return true;
+}
+
+bool read_point_file(const std::string& path, std::vector<LidarPoint>* out, ParseError* err) {
+  auto ends = [&](const char* ext) {
+    const std::size_t n = std::strlen(ext);
+    return path.size() >= n && path.compare(path.size() - n, n, ext) == 0;
+  };
+  if (ends(".pcd")) return read_pcd(path, out, err);
+  if (ends(".bin")) return read_kitti_bin(path, out, err);
+  return fail(err, path, 0, "file", "unknown point file type (.pcd or .bin)");
+}
+
+}  // namespace skyray::ports

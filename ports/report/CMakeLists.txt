@@ -1,0 +1,7 @@
+# ports/report: the run driver (dataset -> run folder) and the evaluation report writers.
+add_library(skyray_report STATIC
+  run_outputs.cpp
+  run_driver.cpp
+)
+target_link_libraries(skyray_report PUBLIC skyray_lidar_io skyray_dataset skyray_ports skyray_pipeline)
+skyray_target_options(skyray_report)

@@ -1,0 +1,211 @@
+#include "ports/report/run_driver.hpp"
+
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "core/pipeline/nlos_pipeline.hpp"
+#include "ports/dataset/dataset_config.hpp"
+#include "ports/io/kml_writer.hpp"
+#include "ports/io/nmea_output.hpp"
+#include "ports/io/solution_writer.hpp"
+#include "ports/io/track_readers.hpp"
+#include "ports/lidar_io/point_file_reader.hpp"
+#include "ports/lidar_io/sensor_track_readers.hpp"
+#include "ports/report/run_outputs.hpp"
+#include "ports/rinex/rinex_nav_reader.hpp"
+#include "ports/rinex/rinex_obs_reader.hpp"
+
+namespace skyray::ports {
+namespace {
+
+struct MethodFiles {
+  SolutionCsvWriter csv;
+  NmeaFileWriter nmea;
+  PosWriter pos;
+  KmlWriter kml;
+  TumWriter tum;
+};
+
+bool fail_with(std::string* err, const ParseError& e) {
+  *err = e.to_string();
+  return false;
+}
+
+/// Oracle labels of one epoch from sorted nlos.csv rows (time within 0.5 s).
+void oracle_labels(const std::vector<NlosTruthRow>& rows, std::size_t* cursor, const ObsEpoch& ep,
+                   OracleLabel* labels) {
+  const double t = ep.time.to_seconds();
+  while (*cursor < rows.size() && rows[*cursor].t_s < t - 0.5) ++*cursor;
+  for (int i = 0; i < ep.n; ++i) labels[i] = OracleLabel::kUnknown;
+  for (std::size_t k = *cursor; k < rows.size() && rows[k].t_s <= t + 0.5; ++k)
+    for (int i = 0; i < ep.n; ++i)
+      if (rows[k].sat == ep.sats[i].sat && rows[k].los >= 0)
+        labels[i] = rows[k].los == 1 ? OracleLabel::kClear : OracleLabel::kBlocked;
+}
+
+}  // namespace
+
+bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
+  const auto t0 = std::chrono::steady_clock::now();
+  *summary = RunSummary();
+  ParseError pe;
+  DatasetConfig cfg;
+  if (!load_dataset_config(opt.dataset_dir, false, &cfg, &pe)) return fail_with(err, pe);
+  if (cfg.gnss_obs.empty() || cfg.gnss_nav.empty()) {
+    *err = cfg.root + "/dataset.yaml: field 'gnss': skyray run needs obs and nav (ubx input is not supported yet)";
+    return false;
+  }
+  if (cfg.lidar_frames.empty()) {
+    *err = cfg.root + "/dataset.yaml: field 'lidar.frames': skyray run needs PCD/KITTI frames (pcap not supported yet)";
+    return false;
+  }
+  if (cfg.attitude.empty() || cfg.odometry.empty()) {
+    *err = cfg.root + "/dataset.yaml: field 'attitude'/'odometry': both are required (no built-in odometry yet)";
+    return false;
+  }
+  NavData nav;
+  for (const std::string& f : cfg.gnss_nav)
+    if (!read_rinex_nav(f, &nav, &pe)) return fail_with(err, pe);
+  nav.finalize();
+  std::vector<FrameEntry> frames;
+  std::vector<TimedPose> attitude, odometry;
+  if (!read_frames_csv(cfg.lidar_frames, &frames, &pe) || !read_attitude_csv(cfg.attitude, &attitude, &pe) ||
+      !read_poses_tum(cfg.odometry, &odometry, &pe))
+    return fail_with(err, pe);
+  std::vector<NlosTruthRow> oracle;
+  if (!opt.nlos_oracle.empty() && !read_nlos_csv(opt.nlos_oracle, &oracle, &pe)) return fail_with(err, pe);
+
+  RinexObsReader reader;
+  if (!reader.open(cfg.gnss_obs, &pe)) return fail_with(err, pe);
+
+  PipelineSensors sensors;
+  sensors.odometry = Span<const TimedPose>(odometry.data(), odometry.size());
+  sensors.attitude = Span<const TimedPose>(attitude.data(), attitude.size());
+  const auto& ex = cfg.extrinsics;
+  sensors.q_body_lidar = Eigen::Quaterniond(ex.lidar_to_body_quat_wxyz[0], ex.lidar_to_body_quat_wxyz[1],
+                                            ex.lidar_to_body_quat_wxyz[2], ex.lidar_to_body_quat_wxyz[3]);
+  sensors.lidar_in_body_m = Eigen::Vector3d(ex.lidar_in_body_m[0], ex.lidar_in_body_m[1], ex.lidar_in_body_m[2]);
+  sensors.antenna_in_body_m =
+      Eigen::Vector3d(ex.antenna_in_body_m[0], ex.antenna_in_body_m[1], ex.antenna_in_body_m[2]);
+
+  MapArena arena(opt.capacity);
+  summary->map_bytes = arena.bytes();
+  auto pipeline = std::make_unique<NlosPipeline>();
+  const Status st = pipeline->init(opt.params, arena.view(), sensors);
+  if (st != Status::kOk) {
+    *err = std::string("pipeline parameters rejected: ") + to_string(st);
+    return false;
+  }
+
+  mkdir(opt.out_dir.c_str(), 0755);
+  // ENU origin of the .tum tracks: dataset.yaml, else the first truth point, else the first fix.
+  bool have_origin = false;
+  Geodetic origin;
+  if (cfg.enu_origin) {
+    origin = Geodetic{cfg.enu_origin->lat_deg * kDegToRad, cfg.enu_origin->lon_deg * kDegToRad,
+                      cfg.enu_origin->height_m};
+    have_origin = true;
+  } else if (!cfg.truth.empty()) {
+    std::vector<TrackPoint> truth;
+    ParseError te;
+    if (read_truth_csv(cfg.truth, 0, &truth, &te) && !truth.empty()) {
+      origin = Geodetic{truth[0].lat_deg * kDegToRad, truth[0].lon_deg * kDegToRad, truth[0].height_m};
+      have_origin = true;
+    }
+  }
+  MethodFiles files[kNumMethods];
+  for (int m = 0; m < kNumMethods; ++m) {
+    if (!opt.methods[m]) continue;
+    const std::string base = opt.out_dir + "/" + method_name(static_cast<Method>(m));
+    if (!files[m].csv.open(base + ".csv") || !files[m].nmea.open(base + ".nmea") ||
+        !files[m].pos.open(base + ".pos", cfg.gnss_obs) || !files[m].kml.open(base + ".kml", cfg.name)) {
+      *err = base + ".*: cannot write";
+      return false;
+    }
+  }
+  SatsCsvWriter sats;
+  if (!sats.open(opt.out_dir + "/sats.csv")) {
+    *err = opt.out_dir + "/sats.csv: cannot write";
+    return false;
+  }
+
+  auto epoch = std::make_unique<ObsEpoch>();
+  auto out = std::make_unique<EpochOutput>();
+  std::vector<LidarPoint> points;
+  std::vector<OracleLabel> labels(kMaxObsPerEpoch);
+  std::size_t next_frame = 0, oracle_cursor = 0;
+  const NavView view = nav.view();
+  bool tum_open = false;
+  while (true) {
+    pe = ParseError();
+    if (!reader.next(epoch.get(), &pe)) {
+      if (pe.set) return fail_with(err, pe);
+      break;
+    }
+    const double t = epoch->time.to_seconds();
+    // Step 1: every LiDAR frame up to the epoch enters the window.
+    while (next_frame < frames.size() && frames[next_frame].t_s <= t) {
+      if (!read_point_file(frames[next_frame].path, &points, &pe)) return fail_with(err, pe);
+      double extrap = 0.0;
+      const InsertReport r = pipeline->insert_frame(frames[next_frame].t_s,
+                                                    Span<const LidarPoint>(points.data(), points.size()), &extrap);
+      if (r.status == Status::kOk || r.status == Status::kCapacityExceeded) ++summary->frames_inserted;
+      if (extrap > opt.params.max_extrapolation_s) ++summary->extrapolation_warnings;
+      ++next_frame;
+    }
+    Span<const OracleLabel> lab;
+    if (!oracle.empty()) {
+      oracle_labels(oracle, &oracle_cursor, *epoch, labels.data());
+      lab = Span<const OracleLabel>(labels.data(), static_cast<std::size_t>(epoch->n));
+    }
+    pipeline->process_epoch(*epoch, view, lab, out.get());
+    ++summary->epochs;
+    if (out->extrapolation_warning) ++summary->extrapolation_warnings;
+    for (int i = 0; i < out->n; ++i) {
+      const SatClass c = out->sats[i].cls;
+      if (c == SatClass::kBelowMask || c == SatClass::kNoEphemeris) continue;
+      ++summary->sats_classified;
+      if (is_nlos(c)) ++summary->nlos;
+      if (c == SatClass::kNlosCorrected) ++summary->corrected;
+      if (c == SatClass::kLosDefault) ++summary->los_default;
+    }
+    sats.write(t, *out, Method::kCrWls);
+    for (int m = 0; m < kNumMethods; ++m) {
+      if (!opt.methods[m]) continue;
+      const SppSolution& sol = out->sol[m];
+      if (!have_origin && sol.status == Status::kOk) {
+        origin = ecef_to_geodetic(sol.pos_ecef_m);
+        have_origin = true;
+      }
+      if (have_origin && !tum_open) {
+        for (int k = 0; k < kNumMethods; ++k)
+          if (opt.methods[k] &&
+              !files[k].tum.open(opt.out_dir + "/" + method_name(static_cast<Method>(k)) + ".tum", origin)) {
+            *err = opt.out_dir + ": cannot write .tum";
+            return false;
+          }
+        tum_open = true;
+      }
+      files[m].csv.write(epoch->time, sol);
+      files[m].nmea.write(sol);
+      files[m].pos.write(sol);
+      files[m].tum.write(sol);
+      if (sol.status == Status::kOk) {
+        ++summary->solved[m];
+        const Geodetic g = ecef_to_geodetic(sol.pos_ecef_m);
+        files[m].kml.add(g.lat_rad * kRadToDeg, g.lon_rad * kRadToDeg, g.height_m);
+      }
+    }
+  }
+  if (summary->epochs == 0) {
+    *err = cfg.gnss_obs + ": no observation epochs";
+    return false;
+  }
+  summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return true;
+}
+
+}  // namespace skyray::ports

@@ -1,0 +1,35 @@
+// Drives a dataset folder through the NLOS pipeline and writes a run folder
+// (docs/cli.md `skyray run`): per method <m>.csv/.nmea/.pos/.kml/.tum and sats.csv.
+// The library behind `skyray run`, callable from tests.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/pipeline/pipeline_params.hpp"
+#include "ports/lidar_io/map_arena.hpp"
+
+namespace skyray::ports {
+
+struct RunOptions {
+  std::string dataset_dir;
+  std::string out_dir;
+  PipelineParams params = PipelineParams::skyray_mode();
+  MapCapacity capacity;
+  bool methods[4] = {true, true, true, true};  ///< indexed by Method
+  std::string nlos_oracle;                     ///< nlos.csv replacing the map's decision; empty = off
+};
+
+struct RunSummary {
+  int epochs = 0;
+  int solved[4] = {0, 0, 0, 0};
+  int frames_inserted = 0;
+  long long sats_classified = 0, nlos = 0, corrected = 0, los_default = 0;
+  int extrapolation_warnings = 0;
+  double seconds = 0.0;
+  std::size_t map_bytes = 0;
+};
+
+/// False with a one-line message (file, line, field) in *err on bad input.
+bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err);
+
+}  // namespace skyray::ports
