@@ -2,6 +2,8 @@
 add_library(skyray_report STATIC
   run_outputs.cpp
   run_driver.cpp
+  svg_plot.cpp
+  eval_report.cpp
 )
 target_link_libraries(skyray_report PUBLIC skyray_lidar_io skyray_dataset skyray_ports skyray_pipeline)
 skyray_target_options(skyray_report)

@@ -1,0 +1,41 @@
+// `skyray eval`: scores a run folder against the dataset's truth (docs/cli.md):
+// 2D error mean/std/max/availability per method; NLOS detection rate and false
+// alarm rate by elevation bin (0-30, 30-60, 60-90 deg) against nlos.csv; the
+// estimated vs true NLOS delay; report.md, report.json and SVG figures.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace skyray::ports {
+
+struct MethodScore {
+  std::string method;
+  int epochs = 0, solved = 0, with_truth = 0;
+  double mean_m = 0, std_m = 0, max_m = 0, median_m = 0, p95_m = 0;
+  double availability = 0;  ///< solved ("ok") epochs / epochs
+  std::vector<double> t_s, err_m;  ///< per solved epoch with truth
+};
+
+struct ElevationBinScore {
+  double lo_deg = 0, hi_deg = 0;
+  long long true_nlos = 0, detected = 0;  ///< true NLOS, and of those classified NLOS
+  long long true_los = 0, false_alarms = 0;
+  double detection_rate() const { return true_nlos > 0 ? static_cast<double>(detected) / static_cast<double>(true_nlos) : 0.0; }
+  double false_alarm_rate() const { return true_los > 0 ? static_cast<double>(false_alarms) / static_cast<double>(true_los) : 0.0; }
+};
+
+struct EvalResult {
+  std::vector<MethodScore> methods;
+  ElevationBinScore bins[3];
+  long long matched_sats = 0;  ///< sats.csv rows with a known nlos.csv label
+  long long delay_pairs = 0;   ///< NLOS_CORRECTED rows whose truth is reflected with a delay
+  double delay_err_median_m = 0, delay_err_mean_m = 0, delay_abs_err_median_m = 0;
+  std::vector<double> delay_true_m, delay_est_m;
+};
+
+/// False with a one-line message on bad input. Methods whose CSV is absent are skipped.
+bool evaluate_run(const std::string& dataset_dir, const std::string& run_dir, EvalResult* out, std::string* err);
+/// report.md, report.json, error_2d.svg, error_cdf.svg, delay.svg into report_dir (created).
+bool write_report(const EvalResult& r, const std::string& report_dir, std::string* err);
+
+}  // namespace skyray::ports

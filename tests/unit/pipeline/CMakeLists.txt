@@ -1,0 +1,6 @@
+skyray_add_gtest(test_pipeline_interp SOURCES test_pose_interpolation.cpp LIBS skyray_pipeline LABELS pipeline)
+skyray_add_gtest(test_pipeline_methods SOURCES test_method_adjust.cpp LIBS skyray_pipeline LABELS pipeline)
+skyray_add_gtest(test_pipeline_classifier SOURCES test_nlos_classifier.cpp LIBS skyray_pipeline LABELS pipeline)
+if(TARGET skyray_report)
+  skyray_add_gtest(test_pipeline_readers SOURCES test_lidar_io.cpp LIBS skyray_lidar_io LABELS pipeline)
+endif()

@@ -1,0 +1,165 @@
+// Dataset readers (PCD ascii/binary, KITTI .bin, frames/attitude/TUM/nlos CSV)
+// and the pipeline YAML, against hand-written files.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+#include "ports/lidar_io/pipeline_config.hpp"
+#include "ports/lidar_io/point_file_reader.hpp"
+#include "ports/lidar_io/sensor_track_readers.hpp"
+
+namespace skyray::ports {
+namespace {
+
+std::string temp_path(const std::string& name) {
+  return "/tmp/skyray_pipe_test_" + std::to_string(getpid()) + "_" + name;
+}
+
+std::string write_file(const std::string& name, const std::string& bytes) {
+  const std::string p = temp_path(name);
+  std::ofstream f(p, std::ios::binary);
+  f << bytes;
+  return p;
+}
+
+void put_f32(std::string* b, float v) {
+  unsigned char c[4];
+  std::uint32_t u;
+  std::memcpy(&u, &v, 4);
+  for (int k = 0; k < 4; ++k) c[k] = static_cast<unsigned char>((u >> (8 * k)) & 0xFF);
+  b->append(reinterpret_cast<const char*>(c), 4);
+}
+
+TEST(PcdReader, AsciiWithExtraFieldsAndCount) {
+  const std::string text =
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS intensity x y z rgb\nSIZE 4 4 4 4 4\nTYPE F F F F F\nCOUNT 2 1 1 1 1\n"
+      "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n"
+      "9 9 1.5 -2.25 3.0 0\n8 8 -0.5 0.125 10 0\n";
+  std::vector<LidarPoint> pts;
+  ParseError err;
+  ASSERT_TRUE(parse_pcd(text, "a.pcd", &pts, &err)) << err.to_string();
+  ASSERT_EQ(pts.size(), 2u);
+  EXPECT_FLOAT_EQ(pts[0].x_m, 1.5f);
+  EXPECT_FLOAT_EQ(pts[0].y_m, -2.25f);
+  EXPECT_FLOAT_EQ(pts[1].z_m, 10.0f);
+}
+
+TEST(PcdReader, BinaryWithRingAndTime) {
+  std::string b = "VERSION 0.7\nFIELDS x y z intensity ring time\nSIZE 4 4 4 4 2 4\nTYPE F F F F U F\n"
+                  "COUNT 1 1 1 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA binary\n";
+  for (int i = 0; i < 2; ++i) {
+    put_f32(&b, 1.0f + static_cast<float>(i));
+    put_f32(&b, -3.5f);
+    put_f32(&b, 0.25f * static_cast<float>(i));
+    put_f32(&b, 7.0f);
+    b.append("\x05\x00", 2);
+    put_f32(&b, 0.01f);
+  }
+  std::vector<LidarPoint> pts;
+  ParseError err;
+  ASSERT_TRUE(parse_pcd(b, "b.pcd", &pts, &err)) << err.to_string();
+  ASSERT_EQ(pts.size(), 2u);
+  EXPECT_FLOAT_EQ(pts[1].x_m, 2.0f);
+  EXPECT_FLOAT_EQ(pts[1].y_m, -3.5f);
+  EXPECT_FLOAT_EQ(pts[1].z_m, 0.25f);
+  // Truncated payload: refused, never read past the buffer.
+  ASSERT_FALSE(parse_pcd(b.substr(0, b.size() - 3), "c.pcd", &pts, &err));
+  EXPECT_EQ(err.field, "DATA");
+}
+
+TEST(PcdReader, CompressedIsRefusedWithAMessage) {
+  const std::string text = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA binary_compressed\n";
+  std::vector<LidarPoint> pts;
+  ParseError err;
+  EXPECT_FALSE(parse_pcd(text, "d.pcd", &pts, &err));
+  EXPECT_NE(err.message.find("binary_compressed"), std::string::npos);
+}
+
+TEST(KittiReader, Quadruples) {
+  std::string b;
+  for (float v : {1.0f, 2.0f, 3.0f, 0.5f, -4.0f, 5.5f, -6.0f, 0.0f}) put_f32(&b, v);
+  const std::string p = write_file("k.bin", b);
+  std::vector<LidarPoint> pts;
+  ParseError err;
+  ASSERT_TRUE(read_point_file(p, &pts, &err)) << err.to_string();
+  ASSERT_EQ(pts.size(), 2u);
+  EXPECT_FLOAT_EQ(pts[1].x_m, -4.0f);
+  EXPECT_FLOAT_EQ(pts[1].z_m, -6.0f);
+  const std::string bad = write_file("bad.bin", b.substr(0, 20));
+  EXPECT_FALSE(read_point_file(bad, &pts, &err));
+  std::remove(p.c_str());
+  std::remove(bad.c_str());
+}
+
+TEST(TrackReaders, FramesAttitudeTumAndNlos) {
+  ParseError err;
+  const std::string frames = write_file("frames.csv", "t,file\n100.0,frames/0.pcd\n100.1,/abs/1.bin\n");
+  std::vector<FrameEntry> fe;
+  ASSERT_TRUE(read_frames_csv(frames, &fe, &err)) << err.to_string();
+  ASSERT_EQ(fe.size(), 2u);
+  EXPECT_EQ(fe[0].path, "/tmp/frames/0.pcd");
+  EXPECT_EQ(fe[1].path, "/abs/1.bin");
+
+  const std::string att = write_file("att.csv", "t,qw,qx,qy,qz\n1.0,0.7071067811865476,0,0,0.7071067811865476\n");
+  std::vector<TimedPose> a;
+  ASSERT_TRUE(read_attitude_csv(att, &a, &err)) << err.to_string();
+  // 90 deg yaw: body x -> ENU north.
+  const Eigen::Vector3d north = a[0].q * Eigen::Vector3d::UnitX();
+  EXPECT_NEAR(north.y(), 1.0, 1e-12);
+
+  const std::string tum = write_file("p.tum", "# c\n5.0 1 2 3 0 0 0 1\n5.1 1.5 2 3 0 0 1 0\n");
+  std::vector<TimedPose> p;
+  ASSERT_TRUE(read_poses_tum(tum, &p, &err)) << err.to_string();
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[1].t_m.x(), 1.5);
+  EXPECT_NEAR(std::abs(p[1].q.z()), 1.0, 1e-12);
+
+  const std::string back = write_file("back.tum", "5.0 1 2 3 0 0 0 1\n4.0 1 2 3 0 0 0 1\n");
+  err = ParseError();
+  EXPECT_FALSE(read_poses_tum(back, &p, &err));
+  EXPECT_EQ(err.line, 2);
+  EXPECT_EQ(err.field, "t");
+
+  const std::string nlos =
+      write_file("nlos.csv", "t,sat,los,delay_m,kind,block_height_m\n10.0,G05,0,23.5,reflected,4.0\n10.0,C12,1,0.000,los,\n");
+  std::vector<NlosTruthRow> n;
+  ASSERT_TRUE(read_nlos_csv(nlos, &n, &err)) << err.to_string();
+  ASSERT_EQ(n.size(), 2u);
+  EXPECT_EQ(n[0].sat.sys, GnssSystem::kGps);  // sorted: GPS before BDS
+  EXPECT_EQ(n[0].los, 0);
+  EXPECT_EQ(n[0].delay_m, 23.5);
+  EXPECT_EQ(n[0].kind, "reflected");
+  const std::string bad = write_file("bad_nlos.csv", "t,sat,los,delay_m\n10.0,X99,0,1\n");
+  err = ParseError();
+  EXPECT_FALSE(read_nlos_csv(bad, &n, &err));
+  EXPECT_EQ(err.field, "sat");
+  for (const auto& f : {frames, att, tum, back, nlos, bad}) std::remove(f.c_str());
+}
+
+TEST(PipelineConfig, ModeOverridesAndUnknownKeys) {
+  PipelineParams p = PipelineParams::skyray_mode();
+  MapCapacity cap;
+  ParseError err;
+  ASSERT_TRUE(parse_pipeline_config("mode: paper\nk_w: 0.5\nmap: {step_m: 0.25}\ncapacity: {frames: 20}\n", "p.yaml",
+                                    &p, &cap, &err))
+      << err.to_string();
+  EXPECT_EQ(p.mode, PipelineMode::kPaper);
+  EXPECT_FALSE(p.map.carving);
+  EXPECT_EQ(p.k_w, 0.5);
+  EXPECT_EQ(p.map.step_m, 0.25);
+  EXPECT_EQ(cap.frames, 20u);
+  err = ParseError();
+  EXPECT_FALSE(parse_pipeline_config("map: {stepm: 1}\n", "q.yaml", &p, &cap, &err));
+  EXPECT_EQ(err.field, "map.stepm");
+  EXPECT_EQ(err.line, 1);
+  err = ParseError();
+  EXPECT_FALSE(parse_pipeline_config("k_w: 2\n", "r.yaml", &p, &cap, &err));
+  EXPECT_EQ(err.field, "k_w");
+}
+
+}  // namespace
+}  // namespace skyray::ports

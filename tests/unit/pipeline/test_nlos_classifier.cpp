@@ -1,0 +1,120 @@
+// LOS / NLOS / reflector classification on a tiny synthetic street: two
+// parallel walls, map frame = ENU, antenna at the LiDAR origin.
+//   east wall x = +10 m, 5 m above the antenna; west wall x = -10 m, 30 m tall.
+// Hand-computed references:
+//   * satellite east at 20 deg: the direct ray is at 10 tan 20 = 3.64 m < 5 m
+//     when it meets the east wall -> blocked;
+//   * its specular reflection on the west wall (distance d = 10 m) is clear
+//     (the return leg passes x = +10 m at 3.64 + 20 tan 20 = 10.9 m > 5 m):
+//     delay = 2 d cos(el) = 18.794 m (docs/algorithms.md section 3);
+//     the paper's eq. 6 read literally gives 2 |P| cos(el) with
+//     |P| = d / cos(el) -> 2 d = 20.0 m;
+//   * satellite east at 40 deg passes the east wall at 8.4 m > 5 m -> LOS;
+//   * with only a 1 m low wall below the antenna, any ray starts above the
+//     map -> LOS_DEFAULT.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "core/map/map_storage.hpp"
+#include "core/pipeline/nlos_classifier.hpp"
+
+namespace skyray {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+double rad(double d) { return d * kPi / 180.0; }
+
+using Storage = StaticMapStorage<2, 120000, 1u << 18>;
+
+void add_wall(std::vector<LidarPoint>* pts, double x_m, double y0, double y1, double z0, double z1) {
+  for (double y = y0; y <= y1; y += 0.2)
+    for (double z = z0; z <= z1; z += 0.2)
+      pts->push_back({static_cast<float>(x_m), static_cast<float>(y), static_cast<float>(z)});
+}
+
+struct Street {
+  std::unique_ptr<Storage> storage = std::make_unique<Storage>();
+  SlidingWindowMap map;
+  PipelineParams params;
+  explicit Street(const PipelineParams& p, bool low_only = false) : params(p) {
+    EXPECT_EQ(map.init(p.map, storage->view()), Status::kOk);
+    std::vector<LidarPoint> pts;
+    if (low_only) {
+      add_wall(&pts, 10.0, -30.0, 30.0, -1.5, -0.6);
+    } else {
+      add_wall(&pts, 10.0, -40.0, 40.0, -1.5, 5.0);
+      add_wall(&pts, -10.0, -40.0, 40.0, -1.5, 30.0);
+    }
+    LidarFrameInput in;
+    in.points = Span<const LidarPoint>(pts.data(), pts.size());
+    const InsertReport r = map.insert_frame(in);
+    EXPECT_EQ(r.status, Status::kOk);
+    EXPECT_EQ(r.stored_points, pts.size());
+  }
+  RayVerdict classify(double az_deg, double el_deg) const {
+    const RayMarcher marcher(map);
+    return classify_ray(marcher, map, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), rad(az_deg), rad(el_deg),
+                        params);
+  }
+};
+
+TEST(NlosClassifier, BlockedRayWithMirrorWallIsCorrectedByTheSpecularDelay) {
+  const Street s(PipelineParams::skyray_mode());
+  const RayVerdict v = s.classify(90.0, 20.0);
+  ASSERT_EQ(v.status, Status::kOk);
+  EXPECT_EQ(v.outcome, RayOutcome::kNlos);
+  ASSERT_EQ(v.cls, SatClass::kNlosCorrected);
+  EXPECT_NEAR(v.delay_m, 2.0 * 10.0 * std::cos(rad(20.0)), 0.6);  // 18.79 m
+  // The block is where the ray meets the east wall: 10 / cos 20 = 10.64 m along it.
+  EXPECT_NEAR(v.block_distance_m, 10.64, 1.0);
+}
+
+TEST(NlosClassifier, PaperModeUsesEquationSixLiterally) {
+  const Street s(PipelineParams::paper_mode());
+  const RayVerdict v = s.classify(90.0, 20.0);
+  ASSERT_EQ(v.cls, SatClass::kNlosCorrected);
+  EXPECT_NEAR(v.delay_m, 20.0, 0.8);
+}
+
+TEST(NlosClassifier, RayAboveTheLowWallIsLosInPaperMode) {
+  const Street s(PipelineParams::paper_mode());
+  const RayVerdict v = s.classify(90.0, 40.0);
+  EXPECT_EQ(v.outcome, RayOutcome::kLos);
+  EXPECT_EQ(v.cls, SatClass::kLos);
+  EXPECT_FALSE(v.has_delay);
+}
+
+TEST(NlosClassifier, SkyrayModeDistrustsAWallTopNeverSeenFromAbove) {
+  // The ray passes 3.4 m above the east wall's top (7 voxels), and nothing in
+  // the window ever observed that space free: beyond-paper (b) calls it likely
+  // blocked, so the satellite is treated as NLOS.
+  const Street s(PipelineParams::skyray_mode());
+  const RayVerdict v = s.classify(90.0, 40.0);
+  EXPECT_EQ(v.outcome, RayOutcome::kLikelyBlocked);
+  EXPECT_TRUE(is_nlos(v.cls));
+  // Well above the column's depth (8 voxels = 4 m over the top) it is LOS again:
+  // at 60 deg the ray crosses x = 10 m at 17.3 m, 12 m above the top.
+  EXPECT_EQ(s.classify(90.0, 60.0).cls, SatClass::kLos);
+}
+
+TEST(NlosClassifier, BlockedWithoutAnyClearReflectorIsDeweighted) {
+  // West at 20 deg: blocked by the 30 m wall; a reflection would need the east
+  // wall, whose return leg toward the west satellite hits the 30 m wall again.
+  const Street s(PipelineParams::skyray_mode());
+  const RayVerdict v = s.classify(270.0, 20.0);
+  EXPECT_EQ(v.outcome, RayOutcome::kNlos);
+  EXPECT_EQ(v.cls, SatClass::kNlosDeweighted);
+  EXPECT_FALSE(v.has_delay);
+}
+
+TEST(NlosClassifier, EmptySkyAboveTheMapIsLosByDefault) {
+  const Street s(PipelineParams::skyray_mode(), /*low_only=*/true);
+  EXPECT_EQ(s.classify(90.0, 40.0).cls, SatClass::kLosDefault);
+  EXPECT_EQ(s.classify(0.0, 15.0).cls, SatClass::kLosDefault);
+}
+
+}  // namespace
+}  // namespace skyray
