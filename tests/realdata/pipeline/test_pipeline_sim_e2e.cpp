@@ -1,0 +1,113 @@
+// End to end on a simulated 60 s `medium` drive (seed 1): skyray sim -> run
+// (both modes, plus the nlos.csv oracle) -> eval. The simulator's GNSS epoch
+// uses the Hong Kong broadcast ephemerides of ../shared/data, hence `realdata`.
+// Independent references: the simulator's own truth (truth.csv, nlos.csv),
+// which come from exact ray/prism geometry (ports/sim), not from the map.
+// Floors: CR-WLS must beat WLS (paper Table III ordering) and at least 60 % of
+// the truly NLOS satellites below 30 deg must be flagged (skyray mode).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+#include "ports/report/eval_report.hpp"
+#include "ports/report/run_driver.hpp"
+#include "ports/sim/sim_runner.hpp"
+#include "tests/common/test_data.hpp"
+
+namespace skyray {
+namespace {
+
+const ports::MethodScore* find(const ports::EvalResult& r, const char* m) {
+  for (const auto& s : r.methods)
+    if (s.method == m) return &s;
+  return nullptr;
+}
+
+void print(const char* label, const ports::EvalResult& r) {
+  for (const auto& m : r.methods)
+    std::printf("[%s] %-7s mean %.2f m std %.2f max %.2f avail %.1f %%\n", label, m.method.c_str(), m.mean_m, m.std_m,
+                m.max_m, 100.0 * m.availability);
+  for (const auto& b : r.bins)
+    std::printf("[%s] el %2.0f-%2.0f detection %.1f %% (%lld/%lld) false alarm %.1f %% (%lld/%lld)\n", label, b.lo_deg,
+                b.hi_deg, 100.0 * b.detection_rate(), b.detected, b.true_nlos, 100.0 * b.false_alarm_rate(),
+                b.false_alarms, b.true_los);
+  std::printf("[%s] delay pairs %lld median err %.2f m median |err| %.2f m\n", label, r.delay_pairs,
+              r.delay_err_median_m, r.delay_abs_err_median_m);
+}
+
+class PipelineSimE2e : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    root_ = "/tmp/skyray_pipe_e2e_" + std::to_string(getpid());
+    std::filesystem::remove_all(root_);
+    std::filesystem::create_directories(root_);
+    sim::SimOptions so;
+    so.preset = "medium";
+    so.seed = 1;
+    so.duration_s = 60.0;
+    so.out_dir = root_ + "/data";
+    so.shared_data_dir = test::shared_data_dir();
+    sim::SimSummary ss;
+    std::string err;
+    ASSERT_TRUE(sim::run_sim(so, &ss, &err)) << err;
+    ASSERT_EQ(ss.gnss_epochs, 61);
+  }
+  void TearDown() override { std::filesystem::remove_all(root_); }
+
+  ports::EvalResult run_and_eval(const std::string& name, const PipelineParams& p, const std::string& oracle = "") {
+    ports::RunOptions ro;
+    ro.dataset_dir = root_ + "/data";
+    ro.out_dir = root_ + "/" + name;
+    ro.params = p;
+    ro.nlos_oracle = oracle;
+    ports::RunSummary rs;
+    std::string err;
+    EXPECT_TRUE(ports::run_dataset(ro, &rs, &err)) << err;
+    EXPECT_EQ(rs.epochs, 61);
+    EXPECT_EQ(rs.frames_inserted, 600);
+    EXPECT_EQ(rs.extrapolation_warnings, 0);
+    ports::EvalResult r;
+    EXPECT_TRUE(ports::evaluate_run(ro.dataset_dir, ro.out_dir, &r, &err)) << err;
+    EXPECT_TRUE(ports::write_report(r, ro.out_dir + "/report", &err)) << err;
+    EXPECT_TRUE(std::filesystem::exists(ro.out_dir + "/report/error_cdf.svg"));
+    std::printf("[%s] %lld sats classified, %lld NLOS, %lld corrected, %.1f s\n", name.c_str(), rs.sats_classified,
+                rs.nlos, rs.corrected, rs.seconds);
+    print(name.c_str(), r);
+    return r;
+  }
+
+  std::string root_;
+};
+
+TEST_F(PipelineSimE2e, CrWlsBeatsWlsAndLowSatellitesAreDetected) {
+  const ports::EvalResult sky = run_and_eval("skyray", PipelineParams::skyray_mode());
+  ASSERT_EQ(sky.methods.size(), 4u);
+  const ports::MethodScore* wls = find(sky, "wls");
+  const ports::MethodScore* cr = find(sky, "cr-wls");
+  ASSERT_NE(wls, nullptr);
+  ASSERT_NE(cr, nullptr);
+  EXPECT_GT(wls->with_truth, 40);
+  EXPECT_EQ(cr->with_truth, wls->with_truth);  // same epochs solved: the comparison is fair
+  EXPECT_LT(cr->mean_m, wls->mean_m);
+  std::printf("cr-wls / wls mean 2D error ratio (skyray): %.3f\n", cr->mean_m / wls->mean_m);
+  EXPECT_GT(sky.bins[0].true_nlos, 50);
+  EXPECT_GT(sky.bins[0].detection_rate(), 0.60);
+  // Where a reflector was found, the delay must match the simulator's path geometry.
+  EXPECT_GT(sky.delay_pairs, 30);
+  EXPECT_LT(sky.delay_abs_err_median_m, 2.0);
+
+  const ports::EvalResult paper = run_and_eval("paper", PipelineParams::paper_mode());
+  ASSERT_EQ(paper.methods.size(), 4u);
+  const ports::EvalResult oracle = run_and_eval("oracle", PipelineParams::skyray_mode(), root_ + "/data/truth/nlos.csv");
+  // With the truth labels the detection is perfect by construction and no LOS is flagged.
+  for (const auto& b : oracle.bins) {
+    EXPECT_EQ(b.detected, b.true_nlos);
+    EXPECT_EQ(b.false_alarms, 0);
+  }
+}
+
+}  // namespace
+}  // namespace skyray
