@@ -4,3 +4,4 @@ skyray_add_gtest(test_pipeline_classifier SOURCES test_nlos_classifier.cpp LIBS 
 if(TARGET skyray_report)
   skyray_add_gtest(test_pipeline_readers SOURCES test_lidar_io.cpp LIBS skyray_lidar_io LABELS pipeline)
 endif()
+skyray_add_gtest(test_pipeline_noalloc SOURCES test_pipeline_noalloc.cpp LIBS skyray_pipeline skyray_ports LABELS pipeline)
