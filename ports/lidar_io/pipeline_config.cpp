@@ -61,6 +61,11 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
         else if (k == "step_m") ok = get(x, name, k, &m.step_m, err);
         else if (k == "max_distance_m") ok = get(x, name, k, &m.max_distance_m, err);
         else if (k == "count_threshold") ok = get(x, name, k, &m.count_threshold, err);
+        else if (k == "lidar_height_m") ok = get(x, name, k, &m.lidar_height_m, err);
+        else if (k == "ground_band_m") ok = get(x, name, k, &m.ground_band_m, err);
+        else if (k == "max_range_m") ok = get(x, name, k, &m.max_range_m, err);
+        else if (k == "carve_max_range_m") ok = get(x, name, k, &m.carve_max_range_m, err);
+        else if (k == "carve_beams_per_frame") ok = get(x, name, k, &m.carve_beams_per_frame, err);
         else if (k == "azimuth_res_deg") ok = get(x, name, k, &m.azimuth_res_deg, err);
         else if (k == "carving") ok = get(x, name, k, &m.carving, err);
         else if (k == "unobserved_outcome") ok = get(x, name, k, &m.unobserved_outcome, err);
