@@ -1,5 +1,6 @@
 #include "ports/lidar_io/point_file_reader.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -90,6 +91,10 @@ bool parse_pcd(const std::string& bytes, const std::string& name, std::vector<Li
   long column[3] = {0, 0, 0};
   long stride = 0, ncol = 0;
   for (std::size_t k = 0; k < fields.size(); ++k) {
+    // PCD v0.7: SIZE is 1, 2, 4 or 8 bytes; a sane COUNT keeps the stride bounded.
+    if (sizes[k] != 1 && sizes[k] != 2 && sizes[k] != 4 && sizes[k] != 8)
+      return fail(err, name, line_no, "SIZE", "must be 1, 2, 4 or 8");
+    if (counts[k] > 4096) return fail(err, name, line_no, "COUNT", "larger than 4096");
     for (int a = 0; a < 3; ++a) {
       if (fields[k] == std::string(1, static_cast<char>('x' + a))) {
         if (types[k] != 'F' || sizes[k] != 4) return fail(err, name, line_no, fields[k], "x y z must be F 4");
@@ -103,10 +108,12 @@ bool parse_pcd(const std::string& bytes, const std::string& name, std::vector<Li
   }
   for (int a = 0; a < 3; ++a)
     if (ix[a] < 0) return fail(err, name, line_no, "FIELDS", "needs x y z");
-  out->reserve(static_cast<std::size_t>(points));
+  // Never trust POINTS for memory: at most one point per remaining byte.
+  const std::size_t left = bytes.size() > pos ? bytes.size() - pos : 0;
+  out->reserve(std::min(static_cast<std::size_t>(points), left));
   if (data == "binary") {
-    const std::size_t need = static_cast<std::size_t>(points) * static_cast<std::size_t>(stride);
-    if (bytes.size() < pos || bytes.size() - pos < need)
+    // Overflow-safe form of points * stride <= left.
+    if (stride <= 0 || static_cast<std::size_t>(points) > left / static_cast<std::size_t>(stride))
       return fail(err, name, 0, "DATA", "binary payload shorter than POINTS x point size (byte " +
                                             std::to_string(bytes.size()) + ")");
     for (long i = 0; i < points; ++i) {
