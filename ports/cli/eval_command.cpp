@@ -1,5 +1,6 @@
 // skyray eval: a run folder scored against the dataset's truth (docs/cli.md;
 // library: ports/report/eval_report.hpp).
+#ifdef SKYRAY_HAVE_PIPELINE  // host builds with yaml-cpp (ports/lidar_io, ports/report)
 #include <cstdio>
 #include <string>
 
@@ -48,3 +49,4 @@ int run_eval(int argc, char** argv) {
 SKYRAY_REGISTER_COMMAND("eval", "eval <dataset-dir> <run-dir> --out <report-dir>", run_eval);
 
 }  // namespace skyray::cli
+#endif

@@ -1,5 +1,6 @@
 // skyray run: a dataset folder through the 3D-LiDAR-aided pipeline, four methods
 // from one pass (docs/cli.md; library: ports/report/run_driver.hpp).
+#ifdef SKYRAY_HAVE_PIPELINE  // host builds with yaml-cpp (ports/lidar_io, ports/report)
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -93,3 +94,4 @@ int run_run(int argc, char** argv) {
 SKYRAY_REGISTER_COMMAND("run", "run <dataset-dir> [--methods all|wls,wls-ne,r-wls,cr-wls] [--mode skyray|paper] [--nlos-oracle nlos.csv] [--config params.yaml] --out <run-dir>", run_run);
 
 }  // namespace skyray::cli
+#endif
