@@ -1,4 +1,4 @@
 if(TARGET skyray_report AND TARGET skyray_sim)
   skyray_add_gtest(test_pipeline_sim_e2e SOURCES test_pipeline_sim_e2e.cpp LIBS skyray_report skyray_sim
-                   LABELS realdata pipeline e2e)
+                   LABELS realdata)
 endif()
