@@ -27,6 +27,12 @@ endif()
 # POSIX byte ports (serial, UDP, files, pcap replay): host and aarch64 Linux builds.
 add_subdirectory(posix)
 
+# LiDAR-aided pipeline on the host: dataset readers, run driver, reports.
+if(TARGET skyray_pipeline AND TARGET skyray_dataset)
+  add_subdirectory(lidar_io)
+  add_subdirectory(report)
+endif()
+
 # Every ports/cli/*.cpp is part of the CLI; commands register themselves.
 file(GLOB SKYRAY_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 if(NOT yaml-cpp_FOUND)
@@ -44,6 +50,10 @@ if(TARGET skyray_sim)
 endif()
 if(TARGET skyray_posix)
   target_link_libraries(skyray PRIVATE skyray_posix)
+endif()
+if(TARGET skyray_report)
+  target_link_libraries(skyray PRIVATE skyray_report)
+  target_compile_definitions(skyray PRIVATE SKYRAY_HAVE_PIPELINE)
 endif()
 skyray_target_options(skyray)
 set_target_properties(skyray PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
