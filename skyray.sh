@@ -112,6 +112,18 @@ demo() {
   mkdir -p build/demo
   ./build/skyray spp "$data/07590920.05o" "$data/07590920.05n" --weighting rtklib --gate rtklib \
     --truth-ecef -3976219.5082,3382372.5671,3652512.9849 --out build/demo/solution.csv
+  if [ -d "$SKYRAY_SHARED_DATA/hk-tst-2020-f9p-static" ]; then
+    # The simulator takes real broadcast ephemerides from ../shared/data (not bundled: licence).
+    log "LiDAR-aided pipeline on a simulated 60 s 'medium' urban canyon (seed 1): WLS, WLS-NE, R-WLS, CR-WLS"
+    rm -rf build/demo/sim build/demo/run
+    ./build/skyray sim medium --seed 1 --duration-s 60 --out build/demo/sim >/dev/null
+    ./build/skyray run build/demo/sim --methods all --mode skyray --out build/demo/run
+    ./build/skyray eval build/demo/sim build/demo/run --out build/demo/report
+    sed -n '1,40p' build/demo/report/report.md
+    log "report and SVG figures: build/demo/report/"
+  else
+    log "shared data absent: the simulated LiDAR pipeline demo needs ../shared/data ephemerides; skipped"
+  fi
 }
 
 bench() {
