@@ -5,6 +5,6 @@ skyray_add_gtest(test_map_noalloc SOURCES test_map_noalloc.cpp LIBS skyray_map L
 skyray_add_gtest(test_map_bad_input SOURCES test_map_bad_input.cpp LIBS skyray_map LABELS map)
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp)
 if(NANOFLANN_INCLUDE_DIR)
-  skyray_add_gtest(test_map_accuracy SOURCES test_map_accuracy.cpp LIBS skyray_map LABELS map slow)
+  skyray_add_gtest(test_map_accuracy SOURCES test_map_accuracy.cpp LIBS skyray_map LABELS slow)  # ~40 s; not under ASan
   target_include_directories(test_map_accuracy SYSTEM PRIVATE ${NANOFLANN_INCLUDE_DIR})
 endif()
