@@ -42,6 +42,20 @@ SatId sat_from_index(int index) {
   return SatId{};
 }
 
+bool parse_system_letters(const char* text, SystemMask* mask) {
+  *mask = 0;
+  for (const char* c = text; *c != '\0'; ++c) {
+    if (*c == ',' || *c == ' ') continue;
+    const GnssSystem sys = system_from_letter(*c);
+    if (sys == GnssSystem::kNone) {
+      *mask = 0;
+      return false;
+    }
+    *mask = static_cast<SystemMask>(*mask | system_bit(sys));
+  }
+  return *mask != 0;
+}
+
 GnssSystem system_from_letter(char c) {
   switch (c) {
     case 'G': return GnssSystem::kGps;

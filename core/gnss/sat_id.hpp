@@ -36,6 +36,9 @@ SatId sat_from_index(int index);
 /// RINEX system letter to system ('G','R','E','C','J','S','I'); kNone otherwise.
 GnssSystem system_from_letter(char c);
 char system_letter(GnssSystem s);
+/// System letters, optionally separated by commas or spaces ("G,C,E", "GCE") -> mask.
+/// False (mask 0) on an unknown letter or an empty list. text must be NUL-terminated.
+bool parse_system_letters(const char* text, SystemMask* mask);
 /// Parse "G05"/"G 5"/"C12"; RINEX 2 files may omit the letter (then GPS).
 bool parse_sat_id(const char* text, int len, SatId* out);
 

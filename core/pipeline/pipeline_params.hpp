@@ -38,6 +38,10 @@ struct PipelineParams {
     p.spp.weighting = WeightingMode::kGoGps;
     p.spp.gate = GateMode::kNone;
     p.spp.gogps = GoGpsParams::wen_rwls();
+    // Every constellation the receiver tracks (the paper used GPS + BeiDou): in a
+    // canyon, GPS alone leaves most epochs with fewer than 5 satellites, where no
+    // re-weighting can act and a wrong correction moves the fix unchecked.
+    p.spp.systems = kMaskAllSystems;
     return p;
   }
   static PipelineParams paper_mode() {

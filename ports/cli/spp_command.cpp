@@ -34,17 +34,6 @@ int usage(const char* msg) {
   return 2;
 }
 
-bool parse_systems(const std::string& s, SystemMask* mask) {
-  *mask = 0;
-  for (char c : s) {
-    if (c == ',' || c == ' ') continue;
-    const GnssSystem sys = system_from_letter(c);
-    if (sys == GnssSystem::kNone) return false;
-    *mask = static_cast<SystemMask>(*mask | system_bit(sys));
-  }
-  return *mask != 0;
-}
-
 struct Accuracy {
   std::vector<double> ours, ref;
   int truth_epochs = 0, ours_solved = 0, ref_solved = 0;
@@ -104,7 +93,7 @@ int run_spp(int argc, char** argv) {
       ref_pos_path = v;
     } else if (a == "--systems") {
       const char* v = value("--systems");
-      if (!v || !parse_systems(v, &opt.systems)) return usage("--systems takes letters from G,R,E,C,J (e.g. G,C)");
+      if (!v || !parse_system_letters(v, &opt.systems)) return usage("--systems takes letters from G,R,E,C,J (e.g. G,C)");
     } else if (a == "--mask-deg") {
       const char* v = value("--mask-deg");
       double d = 0.0;
