@@ -72,15 +72,28 @@ struct MapParams {
   std::uint32_t carve_beams_per_frame = 2048;  ///< carving budget: beams of a frame evenly subsampled to this; 0 = all [-]
   std::uint32_t carve_frame_stride = 1;  ///< carve with every n-th frame; >1 leaves fresh trails of movers [-]
   bool carve_ego_volume = true;     ///< the vehicle's own box (at each pose) is free space
+  /// Transient returns: a voxel hit by one short run of frames (span < transient_max_span_frames)
+  /// and by none of the transient_delay_frames frames after it is retired like a carved
+  /// one. A bus driving ahead leaves such a trail right above the ego's later path,
+  /// where no beam of a later frame can carve it (the LiDAR looks at most ~11 deg up).
+  /// Static surfaces near the sensor are hit frame after frame, so they keep a long span.
+  bool transient_removal = true;
+  std::uint32_t transient_max_span_frames = 3;  ///< presence shorter than this many frames is transient [-]
+  std::uint32_t transient_delay_frames = 3;     ///< frames without a new hit before retiring [-]
+  double transient_max_range_m = 30.0;          ///< only voxels this close to the frame's sensor [m]
   // --- beyond the paper (b): unobserved space ---------------------------------
   bool unobserved_outcome = true;   ///< report "likely blocked" above occupied, never-observed columns
-  std::uint32_t unobserved_column_depth = 8;  ///< look this many voxels down for the column top [-]
+  /// A reflector's leg toward the satellite may cross never-observed space above an
+  /// occupied column (the usual case over the facade across a canyon); false: it must be LOS.
+  bool clearance_accepts_unobserved = false;
+  std::uint32_t unobserved_column_depth = 20;  ///< look this many voxels down for the column top [-]
 
   /// The paper's method literally: every improvement off.
   static MapParams paper() {
     MapParams p;
     p.carving = false;
     p.carve_ego_volume = false;
+    p.transient_removal = false;
     p.unobserved_outcome = false;
     p.reflector_rule = ReflectorRule::kClosest;
     p.require_facing = false;

@@ -70,8 +70,12 @@ bool RayMarcher::unobserved_above_column(const VoxelKey& k) const {
     if (!g.voxel_occupied(below)) continue;
     const VoxelSlot* s = g.find(below);
     if (s == nullptr) continue;
-    // A carved voxel is space a beam saw free: the column is observed here.
-    if (VoxelGrid::effective_count(*s) == 0) return false;
+    if (VoxelGrid::effective_count(*s) == 0) {
+      // A transient return (a mover's trail) says nothing about the column: look further down.
+      if (s->first_seq == kRetiredTransientSeq) continue;
+      // A carved voxel is space a beam saw free: the column is observed here.
+      return false;
+    }
     // The top of this occupied column: observed if some beam of the window
     // crossed the voxel above it.
     return s->above_free_seq == 0 || s->above_free_seq < oldest;

@@ -42,7 +42,8 @@ ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowM
     ++res.blocked_rays;
     const Eigen::Vector3d p = hit.blocking_point_m;
     const MarchResult up = marcher.march_from(p + prm.clearance_offset_m * u_sat, u_sat, 0.0, prm.march_mode, {});
-    if (up.outcome != RayOutcome::kLos) continue;
+    if (up.outcome == RayOutcome::kNlos) continue;
+    if (up.outcome == RayOutcome::kLikelyBlocked && !prm.clearance_accepts_unobserved) continue;
     ++res.candidates;
     ReflectorCandidate c;
     c.azimuth_deg = az_deg;

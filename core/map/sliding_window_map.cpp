@@ -189,10 +189,31 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
     stats_.points_truncated += rep.truncated;
     stats_.points_refused += rep.refused_by_grid;
   }
+  if (params_.transient_removal) retire_transient_returns(seq, &rep);
   const std::uint32_t fstride = params_.carve_frame_stride == 0 ? 1u : params_.carve_frame_stride;
   if (params_.carving && seq % fstride == 0) carve_frame(in, seq, &rep);
   if (params_.carve_ego_volume) carve_ego_box(r, t, seq);
   return rep;
+}
+
+void SlidingWindowMap::retire_transient_returns(std::uint32_t seq, InsertReport* rep) {
+  // The frame transient_delay_frames before this one: any of its voxels that no
+  // later frame hit, and that only a short run of frames ever hit, is retired.
+  const std::uint32_t delay = params_.transient_delay_frames;
+  if (delay == 0 || ring_.size() <= delay) return;
+  const std::uint32_t idx = ring_.size() - 1 - delay;
+  const FrameRecord& f = ring_.frame(idx);
+  if (f.seq + delay != seq) return;  // a gap (reset) in between: nothing to compare
+  group_frame(f, ring_.frame_points(idx));
+  const double half = 0.5 * params_.voxel_size_m;
+  const double max_r2 = params_.transient_max_range_m * params_.transient_max_range_m;
+  for (std::uint32_t i = 0; i < group_.size(); ++i) {
+    const VoxelKey k = unpack_voxel_key(group_.entry(i).key);
+    const Eigen::Vector3d c(k.x * params_.voxel_size_m + half, k.y * params_.voxel_size_m + half,
+                            k.z * params_.voxel_size_m + half);
+    if ((c - f.origin_m).squaredNorm() > max_r2) continue;
+    if (grid_.retire_transient(k, f.seq, params_.transient_max_span_frames, seq)) ++rep->retired_transient;
+  }
 }
 
 std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen::Vector3d& u, double length_m,

@@ -59,6 +59,7 @@ struct InsertReport {
   bool window_reset = false;          ///< pose jumped > max_pose_jump_m: window cleared first
   std::uint32_t carved_beams = 0;
   std::uint64_t carve_voxel_visits = 0;
+  std::uint32_t retired_transient = 0;  ///< voxels retired as transient returns (MapParams::transient_removal)
 };
 
 struct MapStats {
@@ -100,6 +101,7 @@ class SlidingWindowMap {
   void group_frame(const FrameRecord& f, Span<const PackedPoint> pts);
   VoxelKey key_of(const Eigen::Vector3d& p_m) const;
   void offset_cm(const Eigen::Vector3d& p_m, const VoxelKey& k, std::int32_t out[3]) const;
+  void retire_transient_returns(std::uint32_t seq, InsertReport* report);
   void carve_ego_box(const Eigen::Matrix3d& r_map_lidar, const Eigen::Vector3d& t_m, std::uint32_t seq);
   std::uint64_t carve_beam(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double length_m,
                            std::uint32_t seq);

@@ -114,6 +114,7 @@ Status VoxelGrid::add(const VoxelKey& k, std::uint32_t n, const std::int32_t s_c
     VoxelSlot& s = slots_[i];
     if (s.key == w) {
       s.count += n;
+      if (s.free_seq != 0) s.first_seq = seq;  // back after being carved: a new presence
       s.hit_seq = seq;
       s.free_seq = 0;
       for (int a = 0; a < 3; ++a) s.sum_cm[a] += s_cm[a];
@@ -129,6 +130,7 @@ Status VoxelGrid::add(const VoxelKey& k, std::uint32_t n, const std::int32_t s_c
       s.key = w;
       s.count = n;
       s.hit_seq = seq;
+      s.first_seq = seq;
       s.free_seq = 0;
       s.above_free_seq = 0;
       for (int a = 0; a < 3; ++a) s.sum_cm[a] = s_cm[a];
@@ -190,6 +192,18 @@ bool VoxelGrid::carve(const VoxelKey& k, std::uint32_t seq) {
   if (i < 0) return false;
   VoxelSlot& s = slots_[static_cast<std::size_t>(i)];
   if (s.hit_seq != seq && seq > s.free_seq) s.free_seq = seq;
+  return true;
+}
+
+bool VoxelGrid::retire_transient(const VoxelKey& k, std::uint32_t frame_seq, std::uint32_t max_span_frames,
+                                 std::uint32_t now_seq) {
+  if (!voxel_occupied(k)) return false;
+  const std::int64_t i = find_index(pack_voxel_key(k));
+  if (i < 0) return false;
+  VoxelSlot& s = slots_[static_cast<std::size_t>(i)];
+  if (s.free_seq != 0 || s.hit_seq != frame_seq || s.hit_seq - s.first_seq >= max_span_frames) return false;
+  s.free_seq = now_seq;
+  s.first_seq = kRetiredTransientSeq;
   return true;
 }
 

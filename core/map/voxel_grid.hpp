@@ -31,7 +31,14 @@ struct VoxelSlot {
   /// (beyond-paper (b): "is the space above this column observed?").
   std::uint32_t above_free_seq = 0;
   std::int32_t sum_cm[3] = {0, 0, 0};   ///< sum of point offsets from the voxel's min corner [cm]
+  /// First frame of the voxel's current presence: set when it is created or hit
+  /// again after being carved. hit_seq - first_seq short = a transient return
+  /// (beyond-paper (a): a moving object's trail, see MapParams::transient_removal).
+  std::uint32_t first_seq = 0;
 };
+/// first_seq of a voxel retired as a transient return (not seen free by a beam:
+/// the unobserved-space rule must not take it as an observation).
+constexpr std::uint32_t kRetiredTransientSeq = 0xFFFFFFFFu;
 static_assert(sizeof(VoxelSlot) == 40, "slot layout");
 
 /// Brick torus: 128 x 128 x 32 bricks of 8^3 voxels (512 m x 512 m x 128 m at 0.5 m).
@@ -84,6 +91,11 @@ class VoxelGrid {
   /// Marks an existing voxel observed-free by frame seq (no-op when absent or
   /// when frame seq itself hit it). Returns true when the voxel exists.
   bool carve(const VoxelKey& k, std::uint32_t seq);
+  /// Marks voxel k observed-free by frame now_seq when its whole presence was
+  /// frame_seq alone or a run of at most max_span_frames frames ending there, i.e.
+  /// no later frame confirmed it (a moving object's trail). Returns true when retired.
+  bool retire_transient(const VoxelKey& k, std::uint32_t frame_seq, std::uint32_t max_span_frames,
+                        std::uint32_t now_seq);
   /// Records that frame seq saw the voxel above k free (no-op when k is absent).
   void mark_above_free(const VoxelKey& k, std::uint32_t seq);
 

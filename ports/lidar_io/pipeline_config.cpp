@@ -3,6 +3,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <fstream>
+
+#include "core/gnss/sat_id.hpp"
 #include <sstream>
 
 namespace skyray::ports {
@@ -46,6 +48,11 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
     if (key == "k_w") {
       if (!get(v, name, key, &params->k_w, err)) return false;
       if (!(params->k_w > 0.0 && params->k_w <= 1.0)) return fail(err, name, line, key, "must be in (0, 1]");
+    } else if (key == "systems") {
+      std::string s;
+      if (!get(v, name, key, &s, err)) return false;
+      if (!parse_system_letters(s.c_str(), &params->spp.systems))
+        return fail(err, name, line, key, "system letters from G,R,E,C,J (e.g. G,C)");
     } else if (key == "max_delay_m") {
       if (!get(v, name, key, &params->max_delay_m, err)) return false;
     } else if (key == "elevation_mask_deg") {
@@ -66,6 +73,22 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
         else if (k == "max_range_m") ok = get(x, name, k, &m.max_range_m, err);
         else if (k == "carve_max_range_m") ok = get(x, name, k, &m.carve_max_range_m, err);
         else if (k == "carve_beams_per_frame") ok = get(x, name, k, &m.carve_beams_per_frame, err);
+        else if (k == "carve_margin_m") ok = get(x, name, k, &m.carve_margin_m, err);
+        else if (k == "carve_frame_stride") ok = get(x, name, k, &m.carve_frame_stride, err);
+        else if (k == "carve_ego_volume") ok = get(x, name, k, &m.carve_ego_volume, err);
+        else if (k == "dda_count_threshold") ok = get(x, name, k, &m.dda_count_threshold, err);
+        else if (k == "march_mode") {
+          std::string s;
+          ok = get(x, name, k, &s, err);
+          if (ok && s == "fixed_step") m.march_mode = MarchMode::kFixedStep;
+          else if (ok && s == "dda") m.march_mode = MarchMode::kVoxelDda;
+          else if (ok) ok = fail(err, name, x.Mark().line + 1, k, "fixed_step or dda");
+        } else if (k == "unobserved_column_depth") ok = get(x, name, k, &m.unobserved_column_depth, err);
+        else if (k == "clearance_accepts_unobserved") ok = get(x, name, k, &m.clearance_accepts_unobserved, err);
+        else if (k == "transient_removal") ok = get(x, name, k, &m.transient_removal, err);
+        else if (k == "transient_max_span_frames") ok = get(x, name, k, &m.transient_max_span_frames, err);
+        else if (k == "transient_delay_frames") ok = get(x, name, k, &m.transient_delay_frames, err);
+        else if (k == "transient_max_range_m") ok = get(x, name, k, &m.transient_max_range_m, err);
         else if (k == "azimuth_res_deg") ok = get(x, name, k, &m.azimuth_res_deg, err);
         else if (k == "carving") ok = get(x, name, k, &m.carving, err);
         else if (k == "unobserved_outcome") ok = get(x, name, k, &m.unobserved_outcome, err);
