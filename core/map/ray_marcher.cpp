@@ -9,29 +9,216 @@ namespace {
 
 bool finite_vec(const Eigen::Vector3d& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
-/// Two-entry cache of brick lookups: consecutive steps mostly stay in one or
-/// two bricks, so most steps cost no hash probe at all.
+/// Cache of brick lookups: consecutive steps mostly stay in a few bricks (and
+/// the column look-down of (b) in the one below), so most steps cost no hash
+/// probe at all; voxel counts then come from the brick's nibbles.
 class BrickCache {
  public:
   explicit BrickCache(const VoxelGrid& g) : g_(&g) {}
   const BrickSlot* get(const VoxelKey& voxel) {
-    const VoxelKey bk = brick_of(voxel);
-    for (int i = 0; i < 2; ++i) {
-      if (key_[i] == bk) return slot_[i];
+    // Brick coordinates packed into one word: one compare per entry.
+    const std::uint64_t w = pack_voxel_key(brick_of(voxel));
+    if (w == key_[0]) return slot_[0];
+    for (int i = 1; i < kEntries; ++i) {
+      if (w == key_[i]) return promote(i);
     }
-    const int i = next_;
-    next_ ^= 1;
-    key_[i] = bk;
-    slot_[i] = g_->brick_occupied(voxel) ? g_->find_brick(voxel) : nullptr;
-    return slot_[i];
+    key_[kEntries - 1] = w;
+    slot_[kEntries - 1] = g_->brick_occupied(voxel) ? g_->find_brick(voxel) : nullptr;
+    return promote(kEntries - 1);
+  }
+  /// Exact effective count of voxel k: the nibble, or the slot when it saturated.
+  std::uint32_t effective(const VoxelKey& k) {
+    const BrickSlot* b = get(k);
+    if (b == nullptr) return 0u;
+    const std::uint32_t c = brick_nibble(*b, k);
+    if (c < kNibbleSaturated) return c;
+    const VoxelSlot* s = g_->find(k);
+    return s == nullptr ? 0u : VoxelGrid::effective_count(*s);
+  }
+  /// The nibble alone: a lower bound of the effective count (exact below kNibbleSaturated).
+  std::uint32_t nibble(const VoxelKey& k) {
+    const BrickSlot* b = get(k);
+    return b == nullptr ? 0u : brick_nibble(*b, k);
   }
 
  private:
+  static constexpr int kEntries = 4;
+  /// Moves entry i to the front (most recently used first).
+  const BrickSlot* promote(int i) {
+    const std::uint64_t w = key_[i];
+    const BrickSlot* p = slot_[i];
+    for (int j = i; j > 0; --j) {
+      key_[j] = key_[j - 1];
+      slot_[j] = slot_[j - 1];
+    }
+    key_[0] = w;
+    slot_[0] = p;
+    return p;
+  }
   const VoxelGrid* g_;
-  VoxelKey key_[2] = {{INT32_MIN, INT32_MIN, INT32_MIN}, {INT32_MIN, INT32_MIN, INT32_MIN}};
-  const BrickSlot* slot_[2] = {nullptr, nullptr};
-  int next_ = 0;
+  std::uint64_t key_[kEntries] = {kEmptyVoxelWord, kEmptyVoxelWord, kEmptyVoxelWord, kEmptyVoxelWord};
+  const BrickSlot* slot_[kEntries] = {nullptr, nullptr, nullptr, nullptr};
 };
+
+/// True when the empty voxel k sits right above an occupied column whose top
+/// was never observed free in the window (beyond-paper (b)).
+bool unobserved_above_column(const SlidingWindowMap& map, std::uint32_t depth, const VoxelKey& k,
+                             BrickCache* cache) {
+  const std::uint32_t oldest = map.ring().size() > 0 ? map.ring().frame(0).seq : 0u;
+  for (std::uint32_t d = 1; d <= depth; ++d) {
+    const VoxelKey below{k.x, k.y, k.z - static_cast<std::int32_t>(d)};
+    const BrickSlot* b = cache->get(below);
+    if (b == nullptr || !brick_has(*b, below)) continue;
+    // An occupied voxel with effective count 0 was carved: a beam saw it free,
+    // the column is observed here.
+    if (brick_nibble(*b, below) == 0) return false;
+    const VoxelSlot* s = map.grid().find(below);
+    if (s == nullptr) continue;
+    // The top of this occupied column: observed if some beam of the window
+    // crossed the voxel above it.
+    return s->above_free_seq == 0 || s->above_free_seq < oldest;
+  }
+  return false;
+}
+
+/// Alg. 2, fixed step, with an NB^3 voxel block (NB = 2: the 8 voxels nearest
+/// the point; NB = 3: its voxel and the 26 neighbours). NB is a template
+/// parameter so the block loops unroll (a run-time NB cost integer divisions per voxel).
+template <int NB>
+MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm, const Eigen::Vector3d& o,
+                              const Eigen::Vector3d& u, double start_m, Span<std::uint16_t> profile) {
+  MarchResult r;
+  const VoxelGrid& g = map.grid();
+  const double v = prm.voxel_size_m;
+  const double inv = 1.0 / v;
+  const double step = prm.step_m;
+  // The block of a step point p starts at floor(p/v - off); once that exceeds
+  // the top voxel and the ray climbs, nothing can be found any more.
+  const double top_z_m = (static_cast<double>(g.top_z_index()) + 2.0) * v;
+  const bool climbing = u.z() >= 0.0;
+  const auto n_steps = static_cast<std::uint32_t>(std::floor((prm.max_distance_m - start_m) / step)) + 1u;
+  const double brick_m = v * (1 << kBrickShift);
+  const bool unobs = prm.unobserved_outcome && climbing;
+  // Block base: floor(p/v - 1/2) for 2x2x2, floor(p/v) - 1 for 3x3x3.
+  const double off = NB == 3 ? 1.0 : 0.5;
+  BrickCache cache(g);
+  r.distance_m = prm.max_distance_m;
+  // First step above the top (evaluated with the loop's own expression), so an
+  // empty-brick skip never jumps past it: left_top reports where it happened.
+  std::uint32_t k_top = n_steps;
+  if (climbing && u.z() > 0.0) {
+    const auto above = [&](std::uint32_t j) { return (o + (start_m + j * step) * u).z() > top_z_m; };
+    const double est = std::ceil(((top_z_m - o.z()) / u.z() - start_m) / step);
+    k_top = est <= 0.0 ? 0u : (est >= static_cast<double>(n_steps) ? n_steps : static_cast<std::uint32_t>(est));
+    while (k_top > 0 && above(k_top - 1)) --k_top;             // rounding: at most a step or two
+    while (k_top < n_steps && !above(k_top)) ++k_top;
+  }
+  std::uint32_t k = 0;
+  for (; k < n_steps; ++k) {
+    const double d = start_m + k * step;
+    const Eigen::Vector3d pt = o + d * u;
+    if (climbing && pt.z() > top_z_m) {
+      r.left_top = true;
+      r.distance_m = d;
+      break;
+    }
+    ++r.steps;
+    const VoxelKey b{voxel_index(pt.x() * inv - off, 1.0), voxel_index(pt.y() * inv - off, 1.0),
+                     voxel_index(pt.z() * inv - off, 1.0)};
+    const bool one_brick = (b.x >> kBrickShift) == ((b.x + NB - 1) >> kBrickShift) &&
+                           (b.y >> kBrickShift) == ((b.y + NB - 1) >> kBrickShift) &&
+                           (b.z >> kBrickShift) == ((b.z + NB - 1) >> kBrickShift);
+    // With (b) on, a climbing ray over an occupied brick must look down into it.
+    const bool look_down = unobs && g.brick_occupied(VoxelKey{b.x, b.y, b.z - (1 << kBrickShift)});
+    if (one_brick && !g.brick_occupied(b) && !look_down) {
+      if (k < profile.size()) profile[k] = 0;
+      // Skip every step whose block stays in this empty brick: block base in
+      // [B0, B0+8-n] per axis <=> p in [(B0+off) v, (B0+9-n+off) v).
+      const Eigen::Vector3d lo(((b.x >> kBrickShift) * 8 + off) * v, ((b.y >> kBrickShift) * 8 + off) * v,
+                               ((b.z >> kBrickShift) * 8 + off) * v);
+      const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m - (NB - 1) * v);
+      const double t_exit = ray_box_exit_m(o, u, lo, hi);
+      const double k_last = std::floor((t_exit - start_m) / step);  // last step still inside
+      if (k_last > static_cast<double>(k)) {
+        auto k_new = k_last >= static_cast<double>(n_steps) ? n_steps : static_cast<std::uint32_t>(k_last);
+        if (k_new >= k_top) k_new = k_top - 1;  // k < k_top here: step k was below the top
+        for (std::uint32_t j = k + 1; j <= k_new && j < profile.size(); ++j) profile[j] = 0;
+        k = k_new;  // loop increment moves to the first step outside
+      }
+      continue;
+    }
+    // One (cached) brick lookup serves the whole block in the common case.
+    const BrickSlot* brick = one_brick ? cache.get(b) : nullptr;
+    if (one_brick && brick == nullptr && !look_down) {  // torus alias: really empty
+      if (k < profile.size()) profile[k] = 0;
+      continue;
+    }
+    // N_k from the nibbles: exact unless one saturated, and then a lower bound
+    // that already exceeds any threshold below 15 (near facades almost every
+    // voxel holds more than 15 window points, so this saves the slot reads).
+    std::uint32_t n = 0;
+    bool saturated = false;
+    for (int dz = 0; dz < NB; ++dz) {
+      for (int dy = 0; dy < NB; ++dy) {
+        for (int dx = 0; dx < NB; ++dx) {
+          const VoxelKey q{b.x + dx, b.y + dy, b.z + dz};
+          const BrickSlot* bq = one_brick ? brick : cache.get(q);
+          if (bq == nullptr) continue;
+          const std::uint32_t c = brick_nibble(*bq, q);
+          n += c;
+          saturated = saturated || c == kNibbleSaturated;
+        }
+      }
+    }
+    if (saturated) {
+      // Exact N_k: a block (its count; once per ray), or a threshold >= 15.
+      n = 0;
+      for (int dz = 0; dz < NB; ++dz) {
+        for (int dy = 0; dy < NB; ++dy) {
+          for (int dx = 0; dx < NB; ++dx) n += cache.effective(VoxelKey{b.x + dx, b.y + dy, b.z + dz});
+        }
+      }
+    }
+    if (k < profile.size()) profile[k] = static_cast<std::uint16_t>(n > 65535u ? 65535u : n);
+    if (n > prm.count_threshold) {
+      // Blocking point: count-weighted centroid of the block's voxels, from
+      // their exact integer sums (one slot read per non-empty voxel, once per ray).
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (int dz = 0; dz < NB; ++dz) {
+        for (int dy = 0; dy < NB; ++dy) {
+          for (int dx = 0; dx < NB; ++dx) {
+            const VoxelKey q{b.x + dx, b.y + dy, b.z + dz};
+            if (cache.nibble(q) == 0) continue;
+            const VoxelSlot* s = g.find(q);
+            if (s == nullptr) continue;
+            const double c = s->count;
+            sum += c * Eigen::Vector3d(q.x * v, q.y * v, q.z * v) +
+                   0.01 * Eigen::Vector3d(s->sum_cm[0], s->sum_cm[1], s->sum_cm[2]);
+          }
+        }
+      }
+      r.outcome = RayOutcome::kNlos;
+      r.distance_m = d;
+      r.blocking_count = n;
+      r.blocking_point_m = sum / static_cast<double>(n);
+      break;
+    }
+    if (unobs) {
+      const VoxelKey here{voxel_index(pt.x(), inv), voxel_index(pt.y(), inv), voxel_index(pt.z(), inv)};
+      if (cache.nibble(here) == 0 && unobserved_above_column(map, prm.unobserved_column_depth, here, &cache)) {
+        r.outcome = RayOutcome::kLikelyBlocked;
+        r.distance_m = d;
+        r.blocking_point_m = pt;
+        break;
+      }
+    }
+  }
+  // Steps 0..k were covered (evaluated or skipped as empty); a stop above the
+  // top at step k wrote nothing for k.
+  const std::size_t covered = r.left_top ? std::size_t{k} : (k < n_steps ? std::size_t{k} + 1 : std::size_t{n_steps});
+  r.profile_size = static_cast<std::uint32_t>(covered < profile.size() ? covered : profile.size());
+  return r;
+}
 
 }  // namespace
 
@@ -61,129 +248,10 @@ MarchResult RayMarcher::march_from(const Eigen::Vector3d& origin, const Eigen::V
                                       : march_fixed(origin, u, start_m, profile);
 }
 
-bool RayMarcher::unobserved_above_column(const VoxelKey& k) const {
-  const VoxelGrid& g = map_->grid();
-  const std::uint32_t oldest = map_->ring().size() > 0 ? map_->ring().frame(0).seq : 0u;
-  const std::uint32_t depth = params_.unobserved_column_depth;
-  for (std::uint32_t d = 1; d <= depth; ++d) {
-    const VoxelKey below{k.x, k.y, k.z - static_cast<std::int32_t>(d)};
-    if (!g.voxel_occupied(below)) continue;
-    const VoxelSlot* s = g.find(below);
-    if (s == nullptr) continue;
-    // A carved voxel is space a beam saw free: the column is observed here.
-    if (VoxelGrid::effective_count(*s) == 0) return false;
-    // The top of this occupied column: observed if some beam of the window
-    // crossed the voxel above it.
-    return s->above_free_seq == 0 || s->above_free_seq < oldest;
-  }
-  return false;
-}
-
 MarchResult RayMarcher::march_fixed(const Eigen::Vector3d& o, const Eigen::Vector3d& u, double start_m,
                                     Span<std::uint16_t> profile) const {
-  MarchResult r;
-  const MapParams& prm = params_;
-  const VoxelGrid& g = map_->grid();
-  const double v = prm.voxel_size_m;
-  const double inv = 1.0 / v;
-  const double step = prm.step_m;
-  // The block of a step point p starts at floor(p/v - off); once that exceeds
-  // the top voxel and the ray climbs, nothing can be found any more.
-  const double top_z_m = (static_cast<double>(g.top_z_index()) + 2.0) * v;
-  const bool climbing = u.z() >= 0.0;
-  const auto n_steps = static_cast<std::uint32_t>(std::floor((prm.max_distance_m - start_m) / step)) + 1u;
-  const double brick_m = v * (1 << kBrickShift);
-  const bool unobs = prm.unobserved_outcome && climbing;
-  // Neighbourhood: the 2x2x2 voxels nearest the point (base floor(p/v - 1/2)) or
-  // the 3x3x3 around its voxel (base floor(p/v) - 1).
-  const int nb = prm.neighbourhood == Neighbourhood::k3x3x3 ? 3 : 2;
-  const double off = nb == 3 ? 1.0 : 0.5;
-  BrickCache cache(g);
-  r.distance_m = prm.max_distance_m;
-  std::uint32_t k = 0;
-  for (; k < n_steps; ++k) {
-    const double d = start_m + k * step;
-    const Eigen::Vector3d pt = o + d * u;
-    if (climbing && pt.z() > top_z_m) {
-      r.left_top = true;
-      r.distance_m = d;
-      break;
-    }
-    ++r.steps;
-    const VoxelKey b{voxel_index(pt.x() * inv - off, 1.0), voxel_index(pt.y() * inv - off, 1.0),
-                     voxel_index(pt.z() * inv - off, 1.0)};
-    const bool one_brick = (b.x >> kBrickShift) == ((b.x + nb - 1) >> kBrickShift) &&
-                           (b.y >> kBrickShift) == ((b.y + nb - 1) >> kBrickShift) &&
-                           (b.z >> kBrickShift) == ((b.z + nb - 1) >> kBrickShift);
-    // With (b) on, a climbing ray over an occupied brick must look down into it.
-    const bool look_down = unobs && g.brick_occupied(VoxelKey{b.x, b.y, b.z - (1 << kBrickShift)});
-    if (one_brick && !g.brick_occupied(b) && !look_down) {
-      if (k < profile.size()) profile[k] = 0;
-      // Skip every step whose block stays in this empty brick: block base in
-      // [B0, B0+8-n] per axis <=> p in [(B0+off) v, (B0+9-n+off) v).
-      const Eigen::Vector3d lo(((b.x >> kBrickShift) * 8 + off) * v, ((b.y >> kBrickShift) * 8 + off) * v,
-                               ((b.z >> kBrickShift) * 8 + off) * v);
-      const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m - (nb - 1) * v);
-      const double t_exit = ray_box_exit_m(o, u, lo, hi);
-      const double k_last = std::floor((t_exit - start_m) / step);  // last step still inside
-      if (k_last > static_cast<double>(k)) {
-        const auto k_new = k_last >= static_cast<double>(n_steps) ? n_steps : static_cast<std::uint32_t>(k_last);
-        for (std::uint32_t j = k + 1; j <= k_new && j < profile.size(); ++j) profile[j] = 0;
-        k = k_new;  // loop increment moves to the first step outside
-      }
-      continue;
-    }
-    std::uint32_t n = 0;
-    const VoxelSlot* hit[27] = {};
-    VoxelKey hk[27];
-    int nh = 0;
-    // One (cached) brick lookup serves the whole block in the common case.
-    const BrickSlot* brick = one_brick ? cache.get(b) : nullptr;
-    if (one_brick && brick == nullptr && !look_down) {  // torus alias: really empty
-      if (k < profile.size()) profile[k] = 0;
-      continue;
-    }
-    for (int c = 0; c < nb * nb * nb; ++c) {
-      const VoxelKey q{b.x + c % nb, b.y + (c / nb) % nb, b.z + c / (nb * nb)};
-      const BrickSlot* bq = one_brick ? brick : cache.get(q);
-      if (bq == nullptr || !brick_has(*bq, q)) continue;
-      const VoxelSlot* s = g.find(q);
-      if (s == nullptr) continue;
-      const std::uint32_t ec = VoxelGrid::effective_count(*s);
-      if (ec == 0) continue;
-      n += ec;
-      hit[nh] = s;
-      hk[nh] = q;
-      ++nh;
-    }
-    if (k < profile.size()) profile[k] = static_cast<std::uint16_t>(n > 65535u ? 65535u : n);
-    if (n > prm.count_threshold) {
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      for (int i = 0; i < nh; ++i) {
-        const double c = hit[i]->count;
-        sum += c * Eigen::Vector3d(hk[i].x * v, hk[i].y * v, hk[i].z * v) +
-               0.01 * Eigen::Vector3d(hit[i]->sum_cm[0], hit[i]->sum_cm[1], hit[i]->sum_cm[2]);
-      }
-      r.outcome = RayOutcome::kNlos;
-      r.distance_m = d;
-      r.blocking_count = n;
-      r.blocking_point_m = sum / static_cast<double>(n);
-      break;
-    }
-    if (prm.unobserved_outcome && climbing) {
-      const VoxelKey here{voxel_index(pt.x(), inv), voxel_index(pt.y(), inv), voxel_index(pt.z(), inv)};
-      if ((!g.voxel_occupied(here) || g.effective_count(here) == 0) && unobserved_above_column(here)) {
-        r.outcome = RayOutcome::kLikelyBlocked;
-        r.distance_m = d;
-        r.blocking_point_m = pt;
-        break;
-      }
-    }
-  }
-  // Steps 0..k were covered (evaluated or skipped as empty).
-  const std::size_t covered = k < n_steps ? std::size_t{k} + 1 : std::size_t{n_steps};
-  r.profile_size = static_cast<std::uint32_t>(covered < profile.size() ? covered : profile.size());
-  return r;
+  return params_.neighbourhood == Neighbourhood::k3x3x3 ? march_fixed_block<3>(*map_, params_, o, u, start_m, profile)
+                                                        : march_fixed_block<2>(*map_, params_, o, u, start_m, profile);
 }
 
 MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3d& u, double start_m,
@@ -195,6 +263,7 @@ MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3
   const double brick_m = v * (1 << kBrickShift);
   const std::int32_t top = g.top_z_index();
   const bool climbing = u.z() >= 0.0;
+  BrickCache cache(g);
   VoxelDda dda;
   dda.init(o, u, start_m, v);
   r.distance_m = prm.max_distance_m;
@@ -214,14 +283,29 @@ MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3
                                (dda.key.z >> kBrickShift) * brick_m);
       const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m);
       const double t_exit = ray_box_exit_m(o, u, lo, hi);
+      if (climbing && u.z() > 0.0) {
+        // Leaves the map's top inside this empty brick: stop where an
+        // unskipped traversal would (entering voxel row top + 1).
+        const double t_top = ((top + 1) * v - o.z()) / u.z();
+        if (t_top <= t_exit && t_top <= prm.max_distance_m) {
+          r.left_top = true;
+          r.distance_m = t_top > dda.t_m ? t_top : dda.t_m;
+          break;
+        }
+      }
       if (!(t_exit <= prm.max_distance_m)) break;
       dda.init(o, u, t_exit + 1e-6, v);
+      const double entered = dda.entry_m();
+      if (entered > start_m && entered < dda.t_m) dda.t_m = entered;  // as an unskipped traversal reports it
       continue;
     }
-    const VoxelSlot* s = g.voxel_occupied(dda.key) ? g.find(dda.key) : nullptr;
-    const std::uint32_t c = s == nullptr ? 0u : VoxelGrid::effective_count(*s);
+    std::uint32_t c = cache.nibble(dda.key);
+    // A saturated nibble is a lower bound; the exact count is needed for a
+    // block (its count), the profile, or a threshold of 15 or more.
+    if (c == kNibbleSaturated) c = cache.effective(dda.key);
     if (written < profile.size()) profile[written++] = static_cast<std::uint16_t>(c > 65535u ? 65535u : c);
-    if (c > prm.dda_count_threshold) {
+    const VoxelSlot* s = c > prm.dda_count_threshold ? g.find(dda.key) : nullptr;
+    if (s != nullptr) {
       r.outcome = RayOutcome::kNlos;
       r.distance_m = dda.t_m;
       r.blocking_count = c;
@@ -229,7 +313,8 @@ MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3
                            0.01 / c * Eigen::Vector3d(s->sum_cm[0], s->sum_cm[1], s->sum_cm[2]);
       break;
     }
-    if (prm.unobserved_outcome && climbing && c == 0 && unobserved_above_column(dda.key)) {
+    if (prm.unobserved_outcome && climbing && c == 0 &&
+        unobserved_above_column(*map_, prm.unobserved_column_depth, dda.key, &cache)) {
       r.outcome = RayOutcome::kLikelyBlocked;
       r.distance_m = dda.t_m;
       r.blocking_point_m = o + dda.t_m * u;

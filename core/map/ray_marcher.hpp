@@ -62,9 +62,6 @@ class RayMarcher {
                           Span<std::uint16_t> profile) const;
   MarchResult march_dda(const Eigen::Vector3d& o, const Eigen::Vector3d& u, double start_m,
                         Span<std::uint16_t> profile) const;
-  /// True when the empty voxel k sits right above an occupied column whose
-  /// top was never observed free in the window.
-  bool unobserved_above_column(const VoxelKey& k) const;
   const SlidingWindowMap* map_;
   MapParams params_;
 };

@@ -42,6 +42,17 @@ struct VoxelDda {
     }
   }
 
+  /// Where the ray entered the current voxel (the last boundary crossed at or
+  /// before t_m): after a restart inside a voxel, the distance a continuous
+  /// traversal would report for it.
+  double entry_m() const {
+    double e = -std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      if (step[a] != 0 && t_max[a] - t_delta[a] > e) e = t_max[a] - t_delta[a];
+    }
+    return e;
+  }
+
   void next() {
     int a = 0;
     if (t_max[1] < t_max[a]) a = 1;

@@ -30,6 +30,8 @@ void VoxelGrid::clear() {
   for (std::uint32_t& b : bricks_) b = 0;
   for (BrickSlot& b : brick_slots_) b = BrickSlot{};
   brick_count_ = 0;
+  cached_brick_key_ = kEmptyVoxelWord;
+  cached_brick_ = nullptr;
   for (std::uint32_t& h : height_count_) h = 0;
   top_level_ = -1;
   stats_ = VoxelGridStats{};
@@ -73,6 +75,30 @@ BrickSlot* VoxelGrid::brick_for_insert(const VoxelKey& k) {
   return nullptr;
 }
 
+BrickSlot* VoxelGrid::brick_of_voxel(const VoxelKey& k) {
+  const std::uint64_t w = pack_voxel_key(brick_of(k));
+  if (w == cached_brick_key_) return cached_brick_;
+  std::uint32_t i = brick_home(w);
+  for (std::uint32_t d = 0; d <= brick_mask_; ++d, i = (i + 1) & brick_mask_) {
+    BrickSlot& b = brick_slots_[i];
+    if (b.key == w) {
+      cached_brick_key_ = w;
+      cached_brick_ = &b;
+      return &b;
+    }
+    if (b.key == kEmptyVoxelWord) return nullptr;
+  }
+  return nullptr;
+}
+
+void VoxelGrid::set_nibble(BrickSlot* b, const VoxelKey& k, std::uint32_t effective) {
+  const std::uint32_t i = bit_in_brick(k);
+  const std::uint32_t v = effective < kNibbleSaturated ? effective : kNibbleSaturated;
+  const std::uint32_t shift = (i & 1u) * 4u;
+  std::uint8_t& byte = b->nibbles[i >> 1];
+  byte = static_cast<std::uint8_t>((byte & ~(15u << shift)) | (v << shift));
+}
+
 void VoxelGrid::brick_clear_bit(const VoxelKey& k) {
   const std::uint64_t w = pack_voxel_key(brick_of(k));
   std::uint32_t i = brick_home(w);
@@ -82,7 +108,10 @@ void VoxelGrid::brick_clear_bit(const VoxelKey& k) {
     if (b.key != w) continue;
     const std::uint32_t bit = bit_in_brick(k);
     b.bits[bit >> 6] &= ~(std::uint64_t{1} << (bit & 63));
+    set_nibble(&b, k, 0);
     if (--b.count != 0) return;
+    cached_brick_key_ = kEmptyVoxelWord;  // the shift below moves bricks
+    cached_brick_ = nullptr;
     // Backward-shift deletion, as for voxels.
     std::uint32_t hole = i, j = i;
     for (std::uint32_t guard = 0; guard <= brick_mask_; ++guard) {
@@ -117,6 +146,8 @@ Status VoxelGrid::add(const VoxelKey& k, std::uint32_t n, const std::int32_t s_c
       s.hit_seq = seq;
       s.free_seq = 0;
       for (int a = 0; a < 3; ++a) s.sum_cm[a] += s_cm[a];
+      BrickSlot* b = brick_of_voxel(k);
+      if (b != nullptr) set_nibble(b, k, s.count);
       return Status::kOk;
     }
     if (s.key == kEmptyVoxelWord) {
@@ -126,6 +157,7 @@ Status VoxelGrid::add(const VoxelKey& k, std::uint32_t n, const std::int32_t s_c
       const std::uint32_t bit = bit_in_brick(k);
       b->bits[bit >> 6] |= std::uint64_t{1} << (bit & 63);
       ++b->count;
+      set_nibble(b, k, n);
       s.key = w;
       s.count = n;
       s.hit_seq = seq;
@@ -173,7 +205,11 @@ Status VoxelGrid::remove(const VoxelKey& k, std::uint32_t n, const std::int32_t 
   if (s.count < n) return Status::kInvalidArgument;
   s.count -= n;
   for (int a = 0; a < 3; ++a) s.sum_cm[a] -= s_cm[a];
-  if (s.count != 0) return Status::kOk;
+  if (s.count != 0) {
+    BrickSlot* b = brick_of_voxel(k);
+    if (b != nullptr) set_nibble(b, k, effective_count(s));
+    return Status::kOk;
+  }
   --stats_.occupied_voxels;
   --bricks_[brick_index(k)];
   brick_clear_bit(k);
@@ -185,11 +221,16 @@ Status VoxelGrid::remove(const VoxelKey& k, std::uint32_t n, const std::int32_t 
 }
 
 bool VoxelGrid::carve(const VoxelKey& k, std::uint32_t seq) {
-  if (!voxel_occupied(k)) return false;
+  if (!brick_occupied(k)) return false;
+  BrickSlot* b = brick_of_voxel(k);
+  if (b == nullptr || !brick_has(*b, k)) return false;
   const std::int64_t i = find_index(pack_voxel_key(k));
   if (i < 0) return false;
   VoxelSlot& s = slots_[static_cast<std::size_t>(i)];
-  if (s.hit_seq != seq && seq > s.free_seq) s.free_seq = seq;
+  if (s.hit_seq != seq && seq > s.free_seq) {
+    s.free_seq = seq;
+    set_nibble(b, k, 0);
+  }
   return true;
 }
 

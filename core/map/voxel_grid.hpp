@@ -42,16 +42,23 @@ constexpr std::uint32_t kBrickCells = kBrickDimX * kBrickDimY * kBrickDimZ;
 /// Height histogram of occupied voxels (for "stop above the map's top"), clamped.
 constexpr std::int32_t kHeightLevels = 4096;
 
-/// One occupied brick: which of its 512 voxels hold points. Lets a march test
-/// 8 neighbours with one small-table lookup and bit tests instead of 8 probes
-/// of the big table, and is exact (no torus aliasing).
+/// Effective counts are kept per voxel in 4 bits; this value means "15 or
+/// more": the exact count is in the voxel's slot.
+constexpr std::uint32_t kNibbleSaturated = 15;
+
+/// One occupied brick: which of its 512 voxels hold points, and each voxel's
+/// effective count (carved = 0) in a saturating nibble. A march step then
+/// reads its 8 (or 27) neighbour counts from one cached brick instead of
+/// probing the big table per voxel (session-1 perf: the probes and their
+/// neighbourhood loops were most of the LOS time). Exact, no torus aliasing.
 struct BrickSlot {
   std::uint64_t key = kEmptyVoxelWord;  ///< pack_voxel_key(brick coordinates)
   std::uint32_t count = 0;              ///< occupied voxels in the brick
   std::uint32_t pad = 0;
   std::uint64_t bits[8] = {0, 0, 0, 0, 0, 0, 0, 0};  ///< bit (x&7) + 8 (y&7) + 64 (z&7)
+  std::uint8_t nibbles[256] = {};  ///< effective count of voxel i in nibble i (low nibble = even i), saturated at 15
 };
-static_assert(sizeof(BrickSlot) == 80, "brick slot layout");
+static_assert(sizeof(BrickSlot) == 336, "brick slot layout");
 
 inline VoxelKey brick_of(const VoxelKey& k) { return VoxelKey{k.x >> kBrickShift, k.y >> kBrickShift, k.z >> kBrickShift}; }
 inline std::uint32_t bit_in_brick(const VoxelKey& k) {
@@ -60,6 +67,11 @@ inline std::uint32_t bit_in_brick(const VoxelKey& k) {
 inline bool brick_has(const BrickSlot& b, const VoxelKey& k) {
   const std::uint32_t i = bit_in_brick(k);
   return ((b.bits[i >> 6] >> (i & 63)) & 1u) != 0;
+}
+/// Effective count of voxel k (in brick b) saturated at kNibbleSaturated.
+inline std::uint32_t brick_nibble(const BrickSlot& b, const VoxelKey& k) {
+  const std::uint32_t i = bit_in_brick(k);
+  return (static_cast<std::uint32_t>(b.nibbles[i >> 1]) >> ((i & 1u) * 4u)) & 15u;
 }
 
 struct VoxelGridStats {
@@ -125,7 +137,11 @@ class VoxelGrid {
   std::int64_t find_index(std::uint64_t w) const;
   void erase_at(std::uint32_t i);
   BrickSlot* brick_for_insert(const VoxelKey& k);
+  /// The brick of an occupied voxel, through a one-entry cache (insert, evict
+  /// and carving visit voxels in scan order, so consecutive calls mostly share a brick).
+  BrickSlot* brick_of_voxel(const VoxelKey& k);
   void brick_clear_bit(const VoxelKey& k);
+  static void set_nibble(BrickSlot* b, const VoxelKey& k, std::uint32_t effective);
   std::uint32_t brick_home(std::uint64_t w) const { return static_cast<std::uint32_t>(hash_voxel_word(w)) & brick_mask_; }
   static std::int32_t height_level(std::int32_t z) {
     const std::int32_t l = z + kHeightLevels / 2;
@@ -136,6 +152,8 @@ class VoxelGrid {
   Span<std::uint32_t> bricks_;
   Span<BrickSlot> brick_slots_;
   std::uint32_t brick_mask_ = 0;
+  std::uint64_t cached_brick_key_ = kEmptyVoxelWord;  ///< brick_of_voxel() cache; reset when bricks move
+  BrickSlot* cached_brick_ = nullptr;
   std::uint32_t brick_count_ = 0;
   std::uint32_t max_bricks_ = 0;
   std::uint32_t mask_ = 0;

@@ -230,13 +230,18 @@ void grid_los(benchmark::State& st, const MapParams& qp, const char* key) {
   std::vector<Eigen::Vector3d> dirs;
   for (int i = 0; i < 1000; ++i) dirs.push_back(enu_dir(az(rng), el(rng)));
   double total_ms = 0;
-  std::size_t rays = 0, nlos = 0;
+  std::size_t rays = 0, nlos = 0, steps = 0;
   for (auto _ : st) {
     const auto t0 = Clock::now();
-    for (const auto& d : dirs) nlos += m.march(a, d).outcome != RayOutcome::kLos;
+    for (const auto& d : dirs) {
+      const MarchResult r = m.march(a, d);
+      nlos += r.outcome != RayOutcome::kLos;
+      steps += r.steps;
+    }
     total_ms += ms_since(t0);
     rays += dirs.size();
   }
+  st.counters["steps_per_ray"] = static_cast<double>(steps) / static_cast<double>(rays);
   g_summary["grid"][key] = 1000.0 * total_ms / static_cast<double>(rays);
   st.counters["nlos_fraction"] = static_cast<double>(nlos) / static_cast<double>(rays);
   st.counters["us_per_ray"] = 1000.0 * total_ms / static_cast<double>(rays);

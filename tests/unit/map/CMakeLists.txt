@@ -8,3 +8,4 @@ if(NANOFLANN_INCLUDE_DIR)
   skyray_add_gtest(test_map_accuracy SOURCES test_map_accuracy.cpp LIBS skyray_map LABELS slow)  # ~40 s; not under ASan
   target_include_directories(test_map_accuracy SYSTEM PRIVATE ${NANOFLANN_INCLUDE_DIR})
 endif()
+skyray_add_gtest(test_map_march_reference SOURCES test_map_march_reference.cpp LIBS skyray_map LABELS map)

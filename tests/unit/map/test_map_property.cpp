@@ -4,6 +4,7 @@
 // filtered points, computed independently here.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <map>
@@ -59,6 +60,10 @@ int compare(const SlidingWindowMap& map, const std::map<Key, Cell>& ref) {
     }
     // Every live slot must be reachable by lookup (backward-shift deletion kept the probe chains).
     if (map.grid().find(k) != &s) ++diff;
+    // The brick's nibble mirrors the effective (carving-aware) count, saturated.
+    const BrickSlot* b = map.grid().find_brick(k);
+    const std::uint32_t eff = VoxelGrid::effective_count(s);
+    if (b == nullptr || brick_nibble(*b, k) != std::min(eff, kNibbleSaturated)) ++diff;
   }
   if (live != ref.size() || live != map.grid().stats().occupied_voxels) ++diff;
   if (!ref.empty() && map.grid().top_z_index() != top) ++diff;
@@ -74,6 +79,8 @@ int compare(const SlidingWindowMap& map, const std::map<Key, Cell>& ref) {
     for (int dz = -1; dz <= 1; dz += 2) {  // neighbours not in the window must read as empty
       const VoxelKey n{k.x, k.y, k.z + dz};
       if (map.grid().voxel_occupied(n) != (ref.count(Key{n.x, n.y, n.z}) == 1)) ++diff;
+      const BrickSlot* nb = map.grid().find_brick(n);
+      if (ref.count(Key{n.x, n.y, n.z}) == 0 && nb != nullptr && brick_nibble(*nb, n) != 0) ++diff;
     }
     ++bits;
   }

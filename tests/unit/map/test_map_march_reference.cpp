@@ -1,0 +1,195 @@
+// The fast ray march (brick nibbles, brick cache, empty-brick skips, early
+// exit at the map's top) must give exactly what Alg. 2 gives when every step
+// reads every voxel of its block from the hash table (VoxelGrid::effective_count,
+// no skipping): outcome, distance, count, blocking point and count profile, in
+// both march modes and both stencils, on a carved street whose voxels hold
+// far more than the nibbles' 15 points (so the saturated path is exercised).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "core/map/voxel_dda.hpp"
+#include "tests/unit/map/map_fixture.hpp"
+
+namespace skyray::test {
+namespace {
+
+using Fx = MapFixture<30, 40000, (1u << 16)>;
+
+/// Alg. 2 as in the paper, one table read per block voxel and step.
+MarchResult reference_fixed(const SlidingWindowMap& map, const MapParams& p, const Eigen::Vector3d& o,
+                            const Eigen::Vector3d& u, std::vector<std::uint16_t>* profile) {
+  MarchResult r;
+  const VoxelGrid& g = map.grid();
+  const double v = p.voxel_size_m, inv = 1.0 / v;
+  const int nb = p.neighbourhood == Neighbourhood::k3x3x3 ? 3 : 2;
+  const double off = nb == 3 ? 1.0 : 0.5;
+  const double top_z_m = (static_cast<double>(g.top_z_index()) + 2.0) * v;
+  const bool climbing = u.z() >= 0.0;
+  const auto n_steps = static_cast<std::uint32_t>(std::floor((p.max_distance_m - p.start_offset_m) / p.step_m)) + 1u;
+  const std::uint32_t oldest = map.ring().frame(0).seq;
+  r.distance_m = p.max_distance_m;
+  for (std::uint32_t k = 0; k < n_steps; ++k) {
+    const double d = p.start_offset_m + k * p.step_m;
+    const Eigen::Vector3d pt = o + d * u;
+    if (climbing && pt.z() > top_z_m) {
+      r.left_top = true;
+      r.distance_m = d;
+      return r;
+    }
+    const VoxelKey b{voxel_index(pt.x() * inv - off, 1.0), voxel_index(pt.y() * inv - off, 1.0),
+                     voxel_index(pt.z() * inv - off, 1.0)};
+    std::uint32_t n = 0;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int dz = 0; dz < nb; ++dz)
+      for (int dy = 0; dy < nb; ++dy)
+        for (int dx = 0; dx < nb; ++dx) {
+          const VoxelKey q{b.x + dx, b.y + dy, b.z + dz};
+          const VoxelSlot* s = g.find(q);
+          if (s == nullptr || VoxelGrid::effective_count(*s) == 0) continue;
+          n += VoxelGrid::effective_count(*s);
+          sum += static_cast<double>(s->count) * Eigen::Vector3d(q.x * v, q.y * v, q.z * v) +
+                 0.01 * Eigen::Vector3d(s->sum_cm[0], s->sum_cm[1], s->sum_cm[2]);
+        }
+    profile->push_back(static_cast<std::uint16_t>(std::min(n, 65535u)));
+    if (n > p.count_threshold) {
+      r.outcome = RayOutcome::kNlos;
+      r.distance_m = d;
+      r.blocking_count = n;
+      r.blocking_point_m = sum / static_cast<double>(n);
+      return r;
+    }
+    if (p.unobserved_outcome && climbing) {
+      const VoxelKey here{voxel_index(pt.x(), inv), voxel_index(pt.y(), inv), voxel_index(pt.z(), inv)};
+      const VoxelSlot* hs = g.find(here);
+      if (hs != nullptr && VoxelGrid::effective_count(*hs) != 0) continue;
+      for (std::uint32_t dd = 1; dd <= p.unobserved_column_depth; ++dd) {
+        const VoxelSlot* s = g.find(VoxelKey{here.x, here.y, here.z - static_cast<std::int32_t>(dd)});
+        if (s == nullptr) continue;
+        if (VoxelGrid::effective_count(*s) != 0 && (s->above_free_seq == 0 || s->above_free_seq < oldest)) {
+          r.outcome = RayOutcome::kLikelyBlocked;
+          r.distance_m = d;
+          r.blocking_point_m = pt;
+          return r;
+        }
+        break;
+      }
+    }
+  }
+  return r;
+}
+
+/// Exact traversal, every voxel read from the table.
+MarchResult reference_dda(const SlidingWindowMap& map, const MapParams& p, const Eigen::Vector3d& o,
+                          const Eigen::Vector3d& u, std::vector<std::uint16_t>* profile) {
+  MarchResult r;
+  const VoxelGrid& g = map.grid();
+  const double v = p.voxel_size_m;
+  const bool climbing = u.z() >= 0.0;
+  const std::uint32_t oldest = map.ring().frame(0).seq;
+  VoxelDda dda;
+  dda.init(o, u, p.start_offset_m, v);
+  r.distance_m = p.max_distance_m;
+  for (int it = 0; it < 100000 && dda.t_m <= p.max_distance_m; ++it, dda.next()) {
+    if (climbing && dda.key.z > g.top_z_index()) {
+      r.left_top = true;
+      r.distance_m = dda.t_m;
+      return r;
+    }
+    const VoxelSlot* s = g.find(dda.key);
+    const std::uint32_t c = s == nullptr ? 0u : VoxelGrid::effective_count(*s);
+    // The fast march skips empty bricks without writing their voxels.
+    if (g.find_brick(dda.key) != nullptr) profile->push_back(static_cast<std::uint16_t>(std::min(c, 65535u)));
+    if (c > p.dda_count_threshold) {
+      r.outcome = RayOutcome::kNlos;
+      r.distance_m = dda.t_m;
+      r.blocking_count = c;
+      r.blocking_point_m = Eigen::Vector3d(dda.key.x * v, dda.key.y * v, dda.key.z * v) +
+                           0.01 / c * Eigen::Vector3d(s->sum_cm[0], s->sum_cm[1], s->sum_cm[2]);
+      return r;
+    }
+    if (p.unobserved_outcome && climbing && c == 0) {
+      for (std::uint32_t dd = 1; dd <= p.unobserved_column_depth; ++dd) {
+        const VoxelSlot* b = g.find(VoxelKey{dda.key.x, dda.key.y, dda.key.z - static_cast<std::int32_t>(dd)});
+        if (b == nullptr) continue;
+        if (VoxelGrid::effective_count(*b) != 0 && (b->above_free_seq == 0 || b->above_free_seq < oldest)) {
+          r.outcome = RayOutcome::kLikelyBlocked;
+          r.distance_m = dda.t_m;
+          r.blocking_point_m = o + dda.t_m * u;
+          return r;
+        }
+        break;
+      }
+    }
+  }
+  return r;
+}
+
+TEST(MarchReference, FastMarchEqualsTableReadEveryStep) {
+  // A street with a bus that drives off (carved voxels), walls taller than the
+  // LiDAR sees (unobserved columns) and dense near facades (counts > 15).
+  const Scene street = benchmark_street(3, 300.0);
+  BeamPattern bp;
+  bp.az_step_deg = 0.5;
+  Fx fx{MapParams()};
+  ASSERT_EQ(fx.status, Status::kOk);
+  for (int i = 0; i < 30; ++i) {
+    const Eigen::Vector3d pos(-2.0, -15.0 + 1.0 * i, 1.9);
+    Scene now = street.near(pos, 110.0);
+    if (i < 10) now.boxes.push_back({{-4.25, pos.y() + 8.0, 0.0}, {-1.75, pos.y() + 20.0, 4.4}});
+    fx.insert(scan(now, pos, deg(90), bp, 0.07 * i));
+  }
+  std::uint32_t saturated = 0;
+  for (const VoxelSlot& s : fx.map.grid().slots()) saturated += s.key != kEmptyVoxelWord && s.count >= 15;
+  ASSERT_GT(saturated, 100u);
+
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> az(0.0, 2 * kPiD), el(-20.0, 89.0);
+  const Eigen::Vector3d a(-2.0, 14.0, 2.0);
+  int blocked = 0, likely = 0, cases = 0;
+  for (int variant = 0; variant < 6; ++variant) {
+    MapParams q;
+    q.march_mode = variant >= 4 ? MarchMode::kVoxelDda : MarchMode::kFixedStep;
+    q.neighbourhood = variant % 2 == 1 ? Neighbourhood::k3x3x3 : Neighbourhood::k2x2x2;
+    q.unobserved_outcome = variant != 2;
+    if (variant == 3) q.count_threshold = 20;  // above the nibble range: needs the exact counts
+    if (variant == 5) q.dda_count_threshold = 16;
+    const RayMarcher m(fx.map, q);
+    for (int i = 0; i < 1500; ++i) {
+      const Eigen::Vector3d u = enu_dir(az(rng), deg(el(rng)));
+      std::vector<std::uint16_t> want_profile;
+      const MarchResult want = q.march_mode == MarchMode::kVoxelDda ? reference_dda(fx.map, q, a, u, &want_profile)
+                                                                    : reference_fixed(fx.map, q, a, u, &want_profile);
+      std::vector<std::uint16_t> got_profile(600, 0xffff);
+      const MarchResult got = m.march(a, u, Span<std::uint16_t>(got_profile.data(), got_profile.size()));
+      ASSERT_EQ(got.outcome, want.outcome) << "variant " << variant << " ray " << i;
+      // DDA restarts after an empty-brick skip: its distances agree to rounding.
+      ASSERT_NEAR(got.distance_m, want.distance_m, q.march_mode == MarchMode::kVoxelDda ? 1e-6 : 0.0) << "variant " << variant << " ray " << i << " outcome " << int(got.outcome) << " u " << u.transpose();
+      ASSERT_EQ(got.blocking_count, want.blocking_count);
+      ASSERT_EQ(got.left_top, want.left_top);
+      ASSERT_LT((got.blocking_point_m - want.blocking_point_m).norm(), 1e-9);
+      if (q.march_mode == MarchMode::kFixedStep) {
+        // Steps the fast march skipped read as 0, as the reference computes them.
+        ASSERT_EQ(got.profile_size, std::min<std::size_t>(want_profile.size(), got_profile.size()));
+        for (std::size_t k = 0; k < got.profile_size; ++k) ASSERT_EQ(got_profile[k], want_profile[k]) << k;
+      } else {
+        std::vector<std::uint16_t> nonzero_got, nonzero_want;
+        for (std::size_t k = 0; k < got.profile_size; ++k) if (got_profile[k]) nonzero_got.push_back(got_profile[k]);
+        for (std::uint16_t c : want_profile) if (c) nonzero_want.push_back(c);
+        ASSERT_EQ(nonzero_got, nonzero_want);
+      }
+      blocked += got.outcome == RayOutcome::kNlos;
+      likely += got.outcome == RayOutcome::kLikelyBlocked;
+      ++cases;
+    }
+  }
+  // The rays must exercise every outcome.
+  EXPECT_GT(blocked, cases / 5);
+  EXPECT_GT(likely, 20);
+  EXPECT_GT(cases - blocked - likely, cases / 10);
+}
+
+}  // namespace
+}  // namespace skyray::test
