@@ -17,6 +17,30 @@ double nlos_delay_m(const Eigen::Vector3d& p_rel, const Eigen::Vector3d& u_sat, 
   return r - p_rel.dot(u_sat);
 }
 
+namespace {
+
+/// Specular check (c): mirror the incoming travel direction -u about the local
+/// plane at P and compare it with the direction from P to the antenna.
+void specular_check(const SlidingWindowMap& map, const MapParams& prm, const Eigen::Vector3d& antenna,
+                    const Eigen::Vector3d& u_sat, ReflectorCandidate* c) {
+  const double v = prm.voxel_size_m;
+  const double inv = 1.0 / v;
+  const Eigen::Vector3d& p = c->point_m;
+  const VoxelKey pk{voxel_index(p.x(), inv), voxel_index(p.y(), inv), voxel_index(p.z(), inv)};
+  const LocalPlane pl = fit_local_plane(map.grid(), pk, v, prm.specular_min_points);
+  if (!pl.valid) return;
+  Eigen::Vector3d nrm = pl.normal;
+  const Eigen::Vector3d to_ant = (antenna - p).normalized();
+  if (nrm.dot(to_ant) < 0.0) nrm = -nrm;  // face toward the antenna
+  const Eigen::Vector3d d_in = -u_sat;
+  const Eigen::Vector3d d_out = d_in - 2.0 * d_in.dot(nrm) * nrm;
+  const double cosang = d_out.dot(to_ant);
+  c->mirror_error_deg = std::acos(std::fmax(-1.0, std::fmin(1.0, cosang))) * kRadToDeg;
+  c->specular_ok = nrm.dot(u_sat) > 0.0 && cosang >= std::cos(prm.specular_tolerance_deg * kDegToRad);
+}
+
+}  // namespace
+
 ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowMap& map,
                                  const Eigen::Vector3d& antenna, const Eigen::Matrix3d& r_map_enu,
                                  double sat_az_rad, double sat_el_rad, Span<ReflectorCandidate> out) {
@@ -29,40 +53,38 @@ ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowM
   }
   const Eigen::Vector3d u_sat = (r_map_enu * enu_direction(sat_az_rad, sat_el_rad)).normalized();
   const auto n_az = static_cast<std::uint32_t>(std::ceil(360.0 / prm.azimuth_res_deg - 1e-9));
-  const double cos_tol = std::cos(prm.specular_tolerance_deg * kDegToRad);
-  const double v = prm.voxel_size_m;
-  const double inv = 1.0 / v;
+  // Without a candidate span only the winner matters, so work that cannot
+  // change it is pruned: a sweep ray stops once its blocking point can no
+  // longer be closer than the best so far, and (closest rule) the plane fit
+  // is done once, for the winner. A blocking point lies within
+  // 2 sqrt(3) voxels of its step point (3x3x3 block reach), hence the margin.
+  const bool keep_all = !out.empty();
+  const double reach_m = 2.0 * std::sqrt(3.0) * prm.voxel_size_m;
+  const bool fit_each = keep_all || prm.reflector_rule == ReflectorRule::kSpecular;
+  MapParams limited_prm = prm;
   double best_d = 1e300;
   for (std::uint32_t i = 0; i < n_az; ++i) {
     const double az_deg = i * prm.azimuth_res_deg;
     if (prm.require_facing && std::cos(az_deg * kDegToRad - sat_az_rad) > 0.0) continue;
     const Eigen::Vector3d dir = (r_map_enu * enu_direction(az_deg * kDegToRad, sat_el_rad)).normalized();
-    const MarchResult hit = marcher.march_from(antenna, dir, prm.start_offset_m, prm.march_mode, {});
+    const bool prune = !keep_all && best_d + reach_m < prm.max_distance_m;
+    limited_prm.max_distance_m = prune ? best_d + reach_m : prm.max_distance_m;
+    const RayMarcher sweep(map, limited_prm);
+    const MarchResult hit = sweep.march_from(antenna, dir, prm.start_offset_m, prm.march_mode, {});
     if (hit.outcome != RayOutcome::kNlos) continue;
     ++res.blocked_rays;
     const Eigen::Vector3d p = hit.blocking_point_m;
+    const double dist = (p - antenna).norm();
+    if (!keep_all && !(dist < best_d)) continue;  // cannot win
     const MarchResult up = marcher.march_from(p + prm.clearance_offset_m * u_sat, u_sat, 0.0, prm.march_mode, {});
     if (up.outcome != RayOutcome::kLos) continue;
     ++res.candidates;
     ReflectorCandidate c;
     c.azimuth_deg = az_deg;
     c.point_m = p;
-    c.distance_m = (p - antenna).norm();
+    c.distance_m = dist;
     c.delay_m = nlos_delay_m(p - antenna, u_sat, sat_el_rad, prm.delay_model);
-    // Specular check (c): mirror the incoming travel direction -u about the
-    // local plane and compare it with the direction from P to the antenna.
-    const VoxelKey pk{voxel_index(p.x(), inv), voxel_index(p.y(), inv), voxel_index(p.z(), inv)};
-    const LocalPlane pl = fit_local_plane(map.grid(), pk, v, prm.specular_min_points);
-    if (pl.valid) {
-      Eigen::Vector3d nrm = pl.normal;
-      const Eigen::Vector3d to_ant = (antenna - p).normalized();
-      if (nrm.dot(to_ant) < 0.0) nrm = -nrm;  // face toward the antenna
-      const Eigen::Vector3d d_in = -u_sat;
-      const Eigen::Vector3d d_out = d_in - 2.0 * d_in.dot(nrm) * nrm;
-      const double cosang = d_out.dot(to_ant);
-      c.mirror_error_deg = std::acos(std::fmax(-1.0, std::fmin(1.0, cosang))) * kRadToDeg;
-      c.specular_ok = nrm.dot(u_sat) > 0.0 && cosang >= cos_tol;
-    }
+    if (fit_each) specular_check(map, prm, antenna, u_sat, &c);
     if (res.candidates_written < out.size()) out[res.candidates_written++] = c;
     if (prm.reflector_rule == ReflectorRule::kSpecular && !c.specular_ok) {
       ++res.specular_rejected;
@@ -74,6 +96,7 @@ ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowM
       res.found = true;
     }
   }
+  if (res.found && !fit_each) specular_check(map, prm, antenna, u_sat, &res.best);
   return res;
 }
 

@@ -127,20 +127,24 @@ MarchResult reference_dda(const SlidingWindowMap& map, const MapParams& p, const
   return r;
 }
 
-TEST(MarchReference, FastMarchEqualsTableReadEveryStep) {
-  // A street with a bus that drives off (carved voxels), walls taller than the
-  // LiDAR sees (unobserved columns) and dense near facades (counts > 15).
+/// A street with a bus that drives off (carved voxels), walls taller than the
+/// LiDAR sees (unobserved columns) and dense near facades (counts > 15).
+void build_street(Fx* fx) {
   const Scene street = benchmark_street(3, 300.0);
   BeamPattern bp;
   bp.az_step_deg = 0.5;
-  Fx fx{MapParams()};
-  ASSERT_EQ(fx.status, Status::kOk);
   for (int i = 0; i < 30; ++i) {
     const Eigen::Vector3d pos(-2.0, -15.0 + 1.0 * i, 1.9);
     Scene now = street.near(pos, 110.0);
     if (i < 10) now.boxes.push_back({{-4.25, pos.y() + 8.0, 0.0}, {-1.75, pos.y() + 20.0, 4.4}});
-    fx.insert(scan(now, pos, deg(90), bp, 0.07 * i));
+    fx->insert(scan(now, pos, deg(90), bp, 0.07 * i));
   }
+}
+
+TEST(MarchReference, FastMarchEqualsTableReadEveryStep) {
+  Fx fx{MapParams()};
+  ASSERT_EQ(fx.status, Status::kOk);
+  build_street(&fx);
   std::uint32_t saturated = 0;
   for (const VoxelSlot& s : fx.map.grid().slots()) saturated += s.key != kEmptyVoxelWord && s.count >= 15;
   ASSERT_GT(saturated, 100u);
@@ -189,6 +193,43 @@ TEST(MarchReference, FastMarchEqualsTableReadEveryStep) {
   EXPECT_GT(blocked, cases / 5);
   EXPECT_GT(likely, 20);
   EXPECT_GT(cases - blocked - likely, cases / 10);
+}
+
+TEST(MarchReference, PrunedSweepFindsTheSameReflector) {
+  // Without a candidate span the sweep prunes rays and plane fits that cannot
+  // win; with one it evaluates everything. The winner must be the same.
+  Fx fx{MapParams()};
+  ASSERT_EQ(fx.status, Status::kOk);
+  build_street(&fx);
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> az(0.0, 2 * kPiD), el(5.0, 80.0);
+  const Eigen::Vector3d a(-2.0, 14.0, 2.0);
+  std::vector<ReflectorCandidate> all(400);
+  int found = 0;
+  for (int variant = 0; variant < 4; ++variant) {
+    MapParams q;
+    q.reflector_rule = variant % 2 == 0 ? ReflectorRule::kClosest : ReflectorRule::kSpecular;
+    q.march_mode = variant >= 2 ? MarchMode::kVoxelDda : MarchMode::kFixedStep;
+    if (variant == 1) q.neighbourhood = Neighbourhood::k3x3x3;
+    const RayMarcher m(fx.map, q);
+    for (int i = 0; i < 150; ++i) {
+      const double s_az = az(rng), s_el = deg(el(rng));
+      const ReflectorResult pruned = search_reflector(m, fx.map, a, Eigen::Matrix3d::Identity(), s_az, s_el);
+      const ReflectorResult full = search_reflector(m, fx.map, a, Eigen::Matrix3d::Identity(), s_az, s_el,
+                                                    Span<ReflectorCandidate>(all.data(), all.size()));
+      ASSERT_LT(full.candidates_written, all.size());
+      ASSERT_EQ(pruned.found, full.found) << variant << " " << i;
+      ASSERT_LE(pruned.blocked_rays, full.blocked_rays);
+      if (!full.found) continue;
+      ++found;
+      EXPECT_EQ(pruned.best.azimuth_deg, full.best.azimuth_deg);
+      EXPECT_EQ(pruned.best.point_m, full.best.point_m);
+      EXPECT_EQ(pruned.best.delay_m, full.best.delay_m);
+      EXPECT_EQ(pruned.best.specular_ok, full.best.specular_ok);
+      EXPECT_EQ(pruned.best.mirror_error_deg, full.best.mirror_error_deg);
+    }
+  }
+  EXPECT_GT(found, 100);
 }
 
 }  // namespace
