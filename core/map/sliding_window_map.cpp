@@ -22,6 +22,26 @@ bool usable_rotation(const Eigen::Quaterniond& q, double tol, Eigen::Matrix3d* r
   return true;
 }
 
+/// Voxel index of map coordinate c_m and the point's offset from the voxel's
+/// min corner [cm], per axis and inline (as out-of-line members, the key and
+/// offset computations were a tenth of the insert time in perf).
+inline void locate_axis(double c_m, double inv_voxel, double v_m, std::int32_t* k, std::int32_t* off_cm) {
+  *k = voxel_index(c_m, inv_voxel);
+  *off_cm = fast_round((c_m - *k * v_m) * 100.0);
+}
+
+/// Voxel and offsets of a stored point (origin + 0.01 * cm, as unpack() computes it).
+inline void locate_stored(const Eigen::Vector3d& origin_m, const PackedPoint& pp, double inv_voxel, double v_m,
+                          VoxelKey* k, std::int32_t off_cm[3]) {
+  locate_axis(origin_m.x() + 0.01 * pp.x_cm, inv_voxel, v_m, &k->x, &off_cm[0]);
+  locate_axis(origin_m.y() + 0.01 * pp.y_cm, inv_voxel, v_m, &k->y, &off_cm[1]);
+  locate_axis(origin_m.z() + 0.01 * pp.z_cm, inv_voxel, v_m, &k->z, &off_cm[2]);
+}
+
+/// How far ahead the grid update loops prefetch table slots: each distinct
+/// voxel of a frame is a random access into a table of several MB.
+constexpr std::uint32_t kPrefetchAhead = 8;
+
 }  // namespace
 
 Status SlidingWindowMap::init(const MapParams& params, const MapStorageView& s) {
@@ -64,20 +84,13 @@ VoxelKey SlidingWindowMap::key_of(const Eigen::Vector3d& p) const {
   return VoxelKey{voxel_index(p.x(), inv_voxel_), voxel_index(p.y(), inv_voxel_), voxel_index(p.z(), inv_voxel_)};
 }
 
-void SlidingWindowMap::offset_cm(const Eigen::Vector3d& p, const VoxelKey& k, std::int32_t out[3]) const {
-  const double v = params_.voxel_size_m;
-  out[0] = fast_round((p.x() - k.x * v) * 100.0);
-  out[1] = fast_round((p.y() - k.y * v) * 100.0);
-  out[2] = fast_round((p.z() - k.z * v) * 100.0);
-}
-
 void SlidingWindowMap::group_frame(const FrameRecord& f, Span<const PackedPoint> pts) {
   group_.reset();
+  const double v = params_.voxel_size_m;
   for (const PackedPoint& pp : pts) {
-    const Eigen::Vector3d p = unpack(f, pp);
-    const VoxelKey k = key_of(p);
+    VoxelKey k;
     std::int32_t off[3];
-    offset_cm(p, k, off);
+    locate_stored(f.origin_m, pp, inv_voxel_, v, &k, off);
     group_.add(pack_voxel_key(k), off);  // cannot fail: <= points_per_frame distinct keys
   }
 }
@@ -87,6 +100,7 @@ bool SlidingWindowMap::evict_oldest() {
   const FrameRecord& f = ring_.frame(0);
   group_frame(f, ring_.frame_points(0));
   for (std::uint32_t i = 0; i < group_.size(); ++i) {
+    if (i + kPrefetchAhead < group_.size()) grid_.prefetch(unpack_voxel_key(group_.entry(i + kPrefetchAhead).key));
     const ScratchEntry& e = group_.entry(i);
     if (grid_.remove(unpack_voxel_key(e.key), e.count, e.sum_cm) != Status::kOk) ++stats_.inconsistencies;
   }
@@ -148,21 +162,22 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
     if (z < ground_z) { ++rep.ground; continue; }
     const Eigen::Vector3d rel = r * Eigen::Vector3d(x, y, z);
     const PackedPoint pp{to_cm16(rel.x()), to_cm16(rel.y()), to_cm16(rel.z())};
-    const Eigen::Vector3d p = unpack(rec, pp);  // the exact value evict will see
     if (has_downsample_) {
+      const Eigen::Vector3d p = unpack(rec, pp);  // the exact value evict will see
       const VoxelKey dk{voxel_index(p.x(), ds_inv), voxel_index(p.y(), ds_inv), voxel_index(p.z(), ds_inv)};
       if (downsample_.test_and_set(pack_voxel_key(dk))) { ++rep.downsampled; continue; }
     }
     if (rec.point_count >= cap) { ++rep.truncated; continue; }
-    const VoxelKey k = key_of(p);
+    VoxelKey k;
     std::int32_t off[3];
-    offset_cm(p, k, off);
+    locate_stored(rec.origin_m, pp, inv_voxel_, params_.voxel_size_m, &k, off);  // exactly what evict will compute
     group_.add(pack_voxel_key(k), off);
     out[rec.point_count++] = pp;
   }
 
   // One grid update per voxel of the frame.
   for (std::uint32_t i = 0; i < group_.size(); ++i) {
+    if (i + kPrefetchAhead < group_.size()) grid_.prefetch(unpack_voxel_key(group_.entry(i + kPrefetchAhead).key));
     ScratchEntry& e = group_.entry(i);
     if (grid_.add(unpack_voxel_key(e.key), e.count, e.sum_cm, seq) != Status::kOk) {
       e.flags |= 1u;

@@ -99,7 +99,6 @@ class SlidingWindowMap {
   /// Groups the stored points of one frame by voxel into group_.
   void group_frame(const FrameRecord& f, Span<const PackedPoint> pts);
   VoxelKey key_of(const Eigen::Vector3d& p_m) const;
-  void offset_cm(const Eigen::Vector3d& p_m, const VoxelKey& k, std::int32_t out[3]) const;
   void carve_ego_box(const Eigen::Matrix3d& r_map_lidar, const Eigen::Vector3d& t_m, std::uint32_t seq);
   std::uint64_t carve_beam(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double length_m,
                            std::uint32_t seq);

@@ -100,6 +100,16 @@ class VoxelGrid {
   void mark_above_free(const VoxelKey& k, std::uint32_t seq);
 
   const VoxelSlot* find(const VoxelKey& k) const;
+  /// Hints the cache about the slot and brick an add/remove of k will touch
+  /// (a no-op where the compiler has no prefetch).
+  void prefetch(const VoxelKey& k) const {
+#if defined(__GNUC__)
+    __builtin_prefetch(&slots_[home(pack_voxel_key(k))]);
+    __builtin_prefetch(&brick_slots_[brick_home(pack_voxel_key(brick_of(k)))]);
+#else
+    (void)k;
+#endif
+  }
   /// Count as the queries see it: 0 when carved after its last hit (beyond-paper (a)).
   std::uint32_t effective_count(const VoxelKey& k) const {
     if (!voxel_occupied(k)) return 0;
