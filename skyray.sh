@@ -148,7 +148,14 @@ results() {
   tests/tools/memory_report.sh build docs/embedded.md
   { echo "# Performance"; echo; echo "## skyray spp vs rnx2rtkp (TST 2019 drive, 1760 epochs, GPS+BDS)"; echo;
     echo "Whole-process wall time, alternating runs, produced by \`tests/tools/spp_speed.sh\`:"; echo;
-    tests/tools/spp_speed.sh build 11; } > docs/performance.md
+    tests/tools/spp_speed.sh build 11
+    if [ -f build/bench/summary.json ]; then
+      echo; echo "## Map engine vs kd-tree (issue 3), from \`./skyray.sh bench\` (build/bench/summary.json)"; echo
+      echo "Same run, same window, thread CPU time, one core; ratios < 1: the grid is faster/smaller."; echo
+      python3 tests/tools/map_bench_table.py build/bench/summary.json
+    else
+      echo; echo "Map engine table: run \`./skyray.sh bench\` first (no build/bench/summary.json)."
+    fi; } > docs/performance.md
   log "wrote docs/results.md, docs/performance.md and docs/embedded.md"
 }
 

@@ -1,6 +1,9 @@
 // bench_map: the hash-grid map engine against the paper's kd-tree method
 // (nanoflann, rebuilt every epoch) and nanoflann's dynamic incremental index,
-// all in the same run on the same ~200-frame HDL-32E-like street scan.
+// all in the same run on the same 200-frame HDL-32E-like street scan: by
+// default the scenario simulator's `medium` city (ports/sim, sim_street.hpp,
+// ~9 M points in the window); SKYRAY_BENCH_MAP_SCENE=<preset> picks another
+// sim preset, =analytic the map tests' own box street.
 // Measured per engine: frame insert+evict, LOS test per ray, 360-degree
 // reflector sweep per satellite, whole epoch (30 satellites, 10 NLOS), memory.
 // Timing goals are judged as ratios to the kd-tree in this run, never in unit
@@ -10,6 +13,7 @@
 #include <nanoflann.hpp>
 
 #include <array>
+#include <chrono>
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
@@ -23,6 +27,7 @@
 #include "core/map/map_storage.hpp"
 #include "core/map/ray_marcher.hpp"
 #include "core/map/reflector_search.hpp"
+#include "tests/bench/map/sim_street.hpp"
 #include "tests/unit/map/analytic_scene.hpp"
 
 namespace skyray::test {
@@ -119,9 +124,17 @@ bool kd_sweep(const Tree& tree, double top_z, const Eigen::Vector3d& o, double a
 }
 
 // ---- the shared world -----------------------------------------------------------
+/// Which street: a ports/sim preset (default "medium"), or "analytic" for the
+/// map library's own box street; $SKYRAY_BENCH_MAP_SCENE.
+std::string scene_name() {
+  const char* e = std::getenv("SKYRAY_BENCH_MAP_SCENE");
+  return e != nullptr && e[0] != '\0' ? std::string(e) : std::string("medium");
+}
+
 struct World {
-  Scene scene;
+  std::string scene_id = scene_name();
   std::vector<ScanFrame> frames;  // kWindow + kExtraFrames
+  std::vector<Eigen::Vector3d> antennas;  // per frame
   std::unique_ptr<Storage> storage = std::make_unique<Storage>();
   SlidingWindowMap map;
   int next_frame = 0;  // next frame to insert into the grid
@@ -130,18 +143,28 @@ struct World {
   std::size_t raw_points = 0;
 
   World() {
-    scene = benchmark_street(42, 700.0);
-    BeamPattern bp;
-    // 0.08 deg: 4500 columns x 32 lasers = 144k beams per frame, about twice a
-    // real HDL-32E at 10 Hz, so that 200 ground-free frames make the paper's ~10 M point SWM.
-    bp.az_step_deg = 0.08;
-    const auto t0 = Clock::now();
-    for (int i = 0; i < static_cast<int>(kWindow) + kExtraFrames; ++i) {
-      const Eigen::Vector3d pos(-2.0, -250.0 + 1.0 * i, 1.9);  // 10 m/s at 10 Hz
-      frames.push_back(scan(scene.near(pos, 110.0), pos, deg(90), bp, 0.05 * i));
-    }
-    std::fprintf(stderr, "bench_map: generated %zu frames in %.1f s CPU\n", frames.size(), ms_since(t0) / 1000.0);
+    const auto t0 = std::chrono::steady_clock::now();
+    const int n_frames = static_cast<int>(kWindow) + kExtraFrames;
     MapParams prm;      // skyray defaults
+    if (scene_id == "analytic") {
+      const Scene scene = benchmark_street(42, 700.0);
+      BeamPattern bp;
+      // 0.08 deg: 4500 columns x 32 lasers = 144k beams per frame, about twice a
+      // real HDL-32E at 10 Hz, so that 200 ground-free frames make the paper's ~10 M point SWM.
+      bp.az_step_deg = 0.08;
+      for (int i = 0; i < n_frames; ++i) {
+        const Eigen::Vector3d pos(-2.0, -250.0 + 1.0 * i, 1.9);  // 10 m/s at 10 Hz
+        frames.push_back(scan(scene.near(pos, 110.0), pos, deg(90), bp, 0.05 * i));
+        antennas.push_back(pos + Eigen::Vector3d(0, 0, 0.1));
+      }
+    } else {
+      SimStreet s = simulate_street(scene_id, 1, n_frames, 2, 2.0);
+      frames = std::move(s.frames);
+      antennas = std::move(s.antennas);
+      prm.lidar_height_m = s.lidar_height_m;
+    }
+    std::fprintf(stderr, "bench_map: scene %s, generated %zu frames in %.1f s\n", scene_id.c_str(),
+                 frames.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     prm.carving = false;  // insert_frame() then leaves the beams to carve_frame(), timed on its own
     if (map.init(prm, storage->view()) != Status::kOk) std::abort();
     for (std::uint32_t i = 0; i < kWindow; ++i) insert_next();
@@ -172,7 +195,7 @@ struct World {
   }
   /// Frames currently in the grid's window (indices into frames).
   std::pair<int, int> window() const { return {next_frame - static_cast<int>(map.ring().size()), next_frame}; }
-  Eigen::Vector3d antenna() const { return frames[static_cast<std::size_t>(next_frame - 1)].t + Eigen::Vector3d(0, 0, 0.1); }
+  Eigen::Vector3d antenna() const { return antennas[static_cast<std::size_t>(next_frame - 1)]; }
   double top_z() const { return (map.grid().top_z_index() + 1) * map.voxel_size_m(); }
   std::size_t window_points() const {
     std::size_t n = 0;
@@ -505,19 +528,24 @@ void write_summary(const std::string& path) {
     std::fprintf(f, "%s  \"%s\": {", first_engine ? "" : ",\n", engine.c_str());
     first_engine = false;
     for (const auto& [k, v] : vals) std::fprintf(f, "\"%s\": %.6g, ", k.c_str(), v);
-    std::fprintf(f, "\"points\": %zu, \"frames\": %u}", w.window_points(), w.map.ring().size());
+    std::fprintf(f, "\"points\": %zu, \"frames\": %u, \"scene\": \"%s\"}", w.window_points(), w.map.ring().size(),
+                 w.scene_id.c_str());
   }
-  std::fprintf(f, ",\n  \"ratios_vs_nanoflann_rebuild\": {");
+  // Grid figure / peer figure, same run: < 1 means the grid is faster (smaller).
   const char* keys[] = {"epoch_ms", "los_us", "sweep_ms", "insert_evict_ms", "memory_mb"};
-  bool first = true;
-  for (const char* k : keys) {
-    const double g = g_summary["grid"][k], r = g_summary["nanoflann_rebuild"][k];
-    if (r > 0) {
-      std::fprintf(f, "%s\"%s\": %.6g", first ? "" : ", ", k, g / r);
-      first = false;
+  for (const char* peer : {"nanoflann_rebuild", "nanoflann_dynamic"}) {
+    std::fprintf(f, ",\n  \"ratios_vs_%s\": {", peer);
+    bool first = true;
+    for (const char* k : keys) {
+      const double g = g_summary["grid"][k], r = g_summary[peer][k];
+      if (r > 0) {
+        std::fprintf(f, "%s\"%s\": %.6g", first ? "" : ", ", k, g / r);
+        first = false;
+      }
     }
+    std::fprintf(f, "}");
   }
-  std::fprintf(f, "},\n  \"raw_points_inserted\": %zu, \"grid_voxels\": %u, \"grid_slots\": %u, \"grid_longest_probe\": %u\n}\n",
+  std::fprintf(f, ",\n  \"raw_points_inserted\": %zu, \"grid_voxels\": %u, \"grid_slots\": %u, \"grid_longest_probe\": %u\n}\n",
                w.raw_points, w.map.grid().stats().occupied_voxels, w.map.grid().capacity(), w.map.grid().stats().longest_probe);
   std::fclose(f);
   std::fprintf(stderr, "bench_map: summary written to %s\n", path.c_str());
