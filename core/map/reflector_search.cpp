@@ -63,21 +63,26 @@ ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowM
   const bool fit_each = keep_all || prm.reflector_rule == ReflectorRule::kSpecular;
   MapParams limited_prm = prm;
   double best_d = 1e300;
-  for (std::uint32_t i = 0; i < n_az; ++i) {
+  std::uint32_t best_i = 0;
+  // Ties go to the lower azimuth index, so the visiting order below cannot change the winner.
+  const auto beats_best = [&](double d, std::uint32_t i) {
+    return !res.found || d < best_d || (d == best_d && i < best_i);
+  };
+  const auto visit = [&](std::uint32_t i) {
     const double az_deg = i * prm.azimuth_res_deg;
-    if (prm.require_facing && std::cos(az_deg * kDegToRad - sat_az_rad) > 0.0) continue;
+    if (prm.require_facing && std::cos(az_deg * kDegToRad - sat_az_rad) > 0.0) return;
     const Eigen::Vector3d dir = (r_map_enu * enu_direction(az_deg * kDegToRad, sat_el_rad)).normalized();
-    const bool prune = !keep_all && best_d + reach_m < prm.max_distance_m;
+    const bool prune = !keep_all && res.found && best_d + reach_m < prm.max_distance_m;
     limited_prm.max_distance_m = prune ? best_d + reach_m : prm.max_distance_m;
     const RayMarcher sweep(map, limited_prm);
     const MarchResult hit = sweep.march_from(antenna, dir, prm.start_offset_m, prm.march_mode, {});
-    if (hit.outcome != RayOutcome::kNlos) continue;
+    if (hit.outcome != RayOutcome::kNlos) return;
     ++res.blocked_rays;
     const Eigen::Vector3d p = hit.blocking_point_m;
     const double dist = (p - antenna).norm();
-    if (!keep_all && !(dist < best_d)) continue;  // cannot win
+    if (!keep_all && !beats_best(dist, i)) return;  // cannot win
     const MarchResult up = marcher.march_from(p + prm.clearance_offset_m * u_sat, u_sat, 0.0, prm.march_mode, {});
-    if (up.outcome != RayOutcome::kLos) continue;
+    if (up.outcome != RayOutcome::kLos) return;
     ++res.candidates;
     ReflectorCandidate c;
     c.azimuth_deg = az_deg;
@@ -88,12 +93,24 @@ ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowM
     if (res.candidates_written < out.size()) out[res.candidates_written++] = c;
     if (prm.reflector_rule == ReflectorRule::kSpecular && !c.specular_ok) {
       ++res.specular_rejected;
-      continue;
+      return;
     }
-    if (c.distance_m < best_d) {
+    if (beats_best(c.distance_m, i)) {
       best_d = c.distance_m;
+      best_i = i;
       res.best = c;
       res.found = true;
+    }
+  };
+  if (keep_all) {
+    for (std::uint32_t i = 0; i < n_az; ++i) visit(i);  // sweep order: the span lists candidates by azimuth
+  } else {
+    // A coarse pass (every 8th azimuth) first finds a good best early, so the
+    // fine pass can cut most sweep rays short.
+    constexpr std::uint32_t kCoarse = 8;
+    for (std::uint32_t i = 0; i < n_az; i += kCoarse) visit(i);
+    for (std::uint32_t i = 0; i < n_az; ++i) {
+      if (i % kCoarse != 0) visit(i);
     }
   }
   if (res.found && !fit_each) specular_check(map, prm, antenna, u_sat, &res.best);
