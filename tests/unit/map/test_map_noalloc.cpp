@@ -95,6 +95,9 @@ TEST(MapNoAlloc, InsertEvictCarveMarchSweepDoNotAllocate) {
   MapParams prm;  // skyray mode: carving, unobserved, facing all on
   prm.reflector_rule = ReflectorRule::kSpecular;
   prm.downsample_m = 0.1;
+  // The 30 m walls are seen only ~10 m up, so every leg over the opposite wall
+  // crosses unobserved space; accept such legs so the sweep has candidates to work on.
+  prm.clearance_accepts_unobserved = true;
   MapFixture<4, 70000, (1u << 17), true> fx(prm);
   ASSERT_EQ(fx.status, Status::kOk);
   const Scene scene = street_canyon(7, 8.0, 160.0, 8.0, 30.0);
