@@ -12,8 +12,9 @@ option(SKYRAY_TESTS "Build unit and real-data tests" ON)
 option(SKYRAY_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(SKYRAY_BENCH "Build Google Benchmark targets" ON)
 option(SKYRAY_SANITIZE "Build everything with ASan+UBSan" OFF)
-# Build-time capacities (libswiftnav MAX_CHANNELS style): satellites per epoch.
-set(SKYRAY_MAX_OBS_PER_EPOCH 64 CACHE STRING "Capacity: satellites in one GNSS epoch")
+# Build-time capacities (libswiftnav MAX_CHANNELS style): one named configuration
+# (SKYRAY_CONFIG) writes every capacity into <build>/generated/skyray/config.hpp.
+include(cmake/skyray_configs.cmake)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)

@@ -14,11 +14,11 @@ add_library(skyray_core STATIC
   solver/weighting.cpp
   solver/spp_solver.cpp
 )
-target_include_directories(skyray_core PUBLIC ${PROJECT_SOURCE_DIR})
+# generated/: skyray/config.hpp, the capacities of the chosen SKYRAY_CONFIG.
+target_include_directories(skyray_core PUBLIC ${PROJECT_SOURCE_DIR} ${SKYRAY_GENERATED_DIR})
 target_link_libraries(skyray_core PUBLIC Eigen3::Eigen)
 # Eigen must never allocate inside core: fixed-size or capped-size matrices only.
-target_compile_definitions(skyray_core PUBLIC EIGEN_NO_DEBUG EIGEN_MPL2_ONLY
-  SKYRAY_MAX_OBS_PER_EPOCH=${SKYRAY_MAX_OBS_PER_EPOCH})
+target_compile_definitions(skyray_core PUBLIC EIGEN_NO_DEBUG EIGEN_MPL2_ONLY)
 skyray_embedded_options(skyray_core)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/map/CMakeLists.txt)

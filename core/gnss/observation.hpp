@@ -4,17 +4,16 @@
 
 #include "core/gnss/sat_id.hpp"
 #include "core/time/gnss_time.hpp"
+#include "skyray/config.hpp"
 
 namespace skyray {
 
 /// Frequency slots per satellite: slot 0 is the single-frequency signal SPP uses
 /// (GPS L1, GLO G1, GAL E1, BDS B1I, QZS L1), 1 and 2 the next bands (RTKLIB NFREQ=3).
 constexpr int kNumFreqSlots = 3;
-/// Build-time capacity: satellites in one epoch (libswiftnav MAX_CHANNELS style).
-#ifndef SKYRAY_MAX_OBS_PER_EPOCH
-#define SKYRAY_MAX_OBS_PER_EPOCH 64
-#endif
-constexpr int kMaxObsPerEpoch = SKYRAY_MAX_OBS_PER_EPOCH;
+/// Build-time capacity: satellites in one epoch (libswiftnav MAX_CHANNELS style),
+/// from the named configuration (SKYRAY_CONFIG, generated skyray/config.hpp).
+constexpr int kMaxObsPerEpoch = config::kMaxObsPerEpoch;
 
 /// RINEX 3 observation code without the type letter: band digit + attribute ("1C", "2I").
 struct SignalCode {

@@ -5,6 +5,8 @@
 #pragma once
 #include <cstdint>
 
+#include "skyray/config.hpp"
+
 namespace skyray {
 
 /// How Alg. 2 decides "blocked" along a ray.
@@ -33,7 +35,7 @@ enum class ReflectorRule : std::uint8_t {
 
 struct MapParams {
   // --- grid -----------------------------------------------------------------
-  double voxel_size_m = 0.5;        ///< edge of a hash voxel [m]; 0.25..1.0 accepted
+  double voxel_size_m = config::kVoxelSizeM;  ///< edge of a hash voxel [m] (skyray/config.hpp); 0.25..1.0 accepted
   std::uint32_t max_probe = 32;     ///< linear-probing bound [slots]; full policy: point dropped+counted
   double max_load = 0.85;           ///< new voxels refused above this fill ratio of the table [-]
   // --- insert-time filters (all evaluated in the LiDAR frame) ---------------

@@ -8,11 +8,13 @@
 #include "hal/app/byte_ring.hpp"
 #include "hal/app/ubx_position_engine.hpp"
 #include "hal/ubx/ubx_decoder.hpp"
+#include "skyray/config.hpp"
 
 namespace skyray::hal {
 
-/// UART receive ring of the firmware (about 0.5 s of RAWX + SFRBX at 115 200 Bd).
-using FirmwareUartRing = ByteRing<8192>;
+/// UART receive ring of the firmware (about 0.5 s of RAWX + SFRBX at 115 200 Bd;
+/// size from skyray/config.hpp).
+using FirmwareUartRing = ByteRing<config::kUbxRingBytes>;
 
 struct StaticSize {
   const char* name;
@@ -23,7 +25,7 @@ struct StaticSize {
 inline constexpr StaticSize kStaticSizes[] = {
     {"UbxDecoder (framer + RAWX + SFRBX assembler + NAV-PVT)", sizeof(UbxDecoder), true},
     {"UbxPositionEngine (table + solver + solution + epoch copy)", sizeof(UbxPositionEngine), true},
-    {"FirmwareUartRing (ByteRing<8192>)", sizeof(FirmwareUartRing), true},
+    {"FirmwareUartRing (ByteRing<kUbxRingBytes>)", sizeof(FirmwareUartRing), true},
     {"  EngineEphemerisTable", sizeof(EngineEphemerisTable), false},
     {"  KeplerEphemeris (one record)", sizeof(KeplerEphemeris), false},
     {"  SppSolver", sizeof(SppSolver), false},

@@ -12,15 +12,13 @@
 #include "hal/app/ephemeris_table.hpp"
 #include "hal/ubx/ubx_decoder.hpp"
 
-/// Build-time capacity: Keplerian ephemerides kept (about two uploads per
-/// satellite of GPS + Galileo + BeiDou; the oldest toe is evicted beyond it).
-#ifndef SKYRAY_ECU_EPHEMERIS_CAPACITY
-#define SKYRAY_ECU_EPHEMERIS_CAPACITY 160
-#endif
+#include "skyray/config.hpp"
 
 namespace skyray::hal {
 
-constexpr int kEngineEphemerisCapacity = SKYRAY_ECU_EPHEMERIS_CAPACITY;
+/// Build-time capacity (skyray/config.hpp): Keplerian ephemerides kept (about two
+/// uploads per satellite of GPS + Galileo + BeiDou; the oldest toe is evicted beyond it).
+constexpr int kEngineEphemerisCapacity = config::kEphemerisCapacity;
 using EngineEphemerisTable = EphemerisTable<kEngineEphemerisCapacity>;
 
 struct PositionEngineConfig {

@@ -5,14 +5,16 @@
 #include <vector>
 
 #include "core/map/sliding_window_map.hpp"
+#include "skyray/config.hpp"
 
 namespace skyray::ports {
 
+/// Defaults: the build's named configuration (skyray/config.hpp); a run's YAML may override them.
 struct MapCapacity {
-  std::uint32_t frames = 200;             ///< N_sw (paper)
-  std::uint32_t points_per_frame = 80000; ///< HDL-32E sweep ~ 60-70 k returns
-  std::uint32_t grid_slots = 1u << 21;    ///< power of two
-  std::uint32_t brick_slots = 1u << 16;   ///< power of two
+  std::uint32_t frames = config::kWindowFrames;             ///< N_sw
+  std::uint32_t points_per_frame = config::kPointsPerFrame; ///< stored points per frame slot
+  std::uint32_t grid_slots = config::kGridSlots;            ///< power of two
+  std::uint32_t brick_slots = config::kBrickSlots;          ///< power of two
 };
 
 class MapArena {
