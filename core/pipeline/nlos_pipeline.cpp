@@ -20,6 +20,14 @@ Status NlosPipeline::init(const PipelineParams& params, const MapStorageView& st
   return Status::kOk;
 }
 
+void NlosPipeline::set_tracks(Span<const TimedPose> odometry, Span<const TimedPose> attitude) {
+  sensors_.odometry = odometry;
+  sensors_.attitude = attitude;
+  // The hints may now index other samples: interpolate_pose() only starts
+  // from a hint whose predecessor is not after the query time and walks
+  // forward, so the result does not depend on them (only the walk length).
+}
+
 InsertReport NlosPipeline::insert_frame(double t_s, Span<const LidarPoint> points, double* extrapolated_s) {
   const InterpolatedPose pose = interpolate_pose(sensors_.odometry, t_s, &odo_hint_);
   if (extrapolated_s != nullptr) *extrapolated_s = pose.extrapolated_s;

@@ -65,6 +65,10 @@ struct EpochOutput {
 class NlosPipeline {
  public:
   Status init(const PipelineParams& params, const MapStorageView& storage, const PipelineSensors& sensors);
+  /// Points the pipeline at new odometry/attitude spans (same conventions as
+  /// PipelineSensors). For a caller whose tracks grow and slide (the ECU keeps
+  /// a bounded history of streamed samples); the map and the last fix are kept.
+  void set_tracks(Span<const TimedPose> odometry, Span<const TimedPose> attitude);
   const PipelineParams& params() const { return params_; }
   const SlidingWindowMap& map() const { return map_; }
 

@@ -18,3 +18,15 @@ target_link_libraries(memory_layout PRIVATE skyray_hal)
 skyray_target_options(memory_layout)
 
 set_target_properties(rinex_to_ubx ubx_replay memory_layout PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The LiDAR-aided ECU path on the host: dataset -> odometry/rig/Xsens streams,
+# and the replay of all five streams through the firmware's hal/app runner.
+if(TARGET skyray_lidar_io)
+  add_executable(dataset_streams dataset_streams.cpp)
+  target_link_libraries(dataset_streams PRIVATE skyray_dataset skyray_lidar_io skyray_hal)
+  skyray_target_options(dataset_streams)
+  add_executable(pipeline_replay pipeline_replay.cpp)
+  target_link_libraries(pipeline_replay PRIVATE skyray_lidar_io skyray_hal)
+  skyray_target_options(pipeline_replay)
+  set_target_properties(dataset_streams pipeline_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()
