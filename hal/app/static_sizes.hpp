@@ -3,9 +3,12 @@
 // i.e. Cortex-M7 sizes) both print; tests/tools/memory_report.sh puts both
 // into docs/embedded.md.
 #pragma once
+#include <array>
 #include <cstddef>
 
+#include "core/map/configured_map_storage.hpp"
 #include "hal/app/byte_ring.hpp"
+#include "hal/app/lidar_aided_runner.hpp"
 #include "hal/app/ubx_position_engine.hpp"
 #include "hal/ubx/ubx_decoder.hpp"
 #include "skyray/config.hpp"
@@ -39,5 +42,34 @@ inline constexpr StaticSize kStaticSizes[] = {
 
 inline constexpr std::size_t kEcuGnssArenaBytes =
     sizeof(UbxDecoder) + sizeof(UbxPositionEngine) + sizeof(FirmwareUartRing);
+
+/// The LiDAR-aided path of the build's configuration (skyray/config.hpp);
+/// RevolutionPoints is the Velodyne sweep buffer of the runner.
+template <std::size_t RevolutionPoints>
+constexpr std::array<StaticSize, 17> pipeline_static_sizes() {
+  using Map = ConfiguredMapStorage;
+  return {{
+      {"LidarAidedRunner (decoders + engine + frame buffers)", sizeof(LidarAidedRunner<RevolutionPoints>), true},
+      {"  LidarAidedEngine (ephemerides + histories + pipeline + epoch)", sizeof(LidarAidedEngine), false},
+      {"    NlosPipeline (map object + 4 solvers)", sizeof(NlosPipeline), false},
+      {"    EpochOutput", sizeof(EpochOutput), false},
+      {"    PoseHistory<kAttitudeSamples>", sizeof(PoseHistory<config::kAttitudeSamples>), false},
+      {"    PoseHistory<kOdometrySamples>", sizeof(PoseHistory<config::kOdometrySamples>), false},
+      {"  VelodyneFrameSource<kRevolutionPoints> (2 sweep buffers)", sizeof(VelodyneFrameSource<RevolutionPoints>), false},
+      {"  LidarPoint frame buffer (kRevolutionPoints)", sizeof(LidarPoint) * RevolutionPoints, false},
+      {"  UbxDecoder", sizeof(UbxDecoder), false},
+      {"  XsensAttitudeSource", sizeof(XsensAttitudeSource), false},
+      {"ConfiguredMapStorage (sliding-window map)", sizeof(Map), true},
+      {"  frames + points (N_sw x points per frame)", sizeof(Map::frames) + sizeof(Map::points), false},
+      {"  hash grid slots", sizeof(Map::slots), false},
+      {"  brick torus (kBrickCells counters)", sizeof(Map::bricks), false},
+      {"  brick slots", sizeof(Map::brick_slots), false},
+      {"  per-frame grouping table", sizeof(Map::group_table) + sizeof(Map::group_used), false},
+      {"Receive rings (UBX + LiDAR + Xsens + odometry)",
+       sizeof(ByteRing<config::kUbxRingBytes>) + sizeof(ByteRing<config::kLidarRingBytes>) +
+           sizeof(ByteRing<config::kXsensRingBytes>) + sizeof(ByteRing<config::kOdometryRingBytes>),
+       true},
+  }};
+}
 
 }  // namespace skyray::hal

@@ -8,7 +8,3 @@ target_link_options(skyray_fw PRIVATE -T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an500.l
   -u _printf_float -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/skyray_fw.map -Wl,--print-memory-usage)
 set_target_properties(skyray_fw PROPERTIES SUFFIX ".elf" LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mps2_an500.ld
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-# Static arena room for the LiDAR map of the chosen configuration (vlp16-small,
-# hdl32-full); the map capacities come from the map branch, 0 until then.
-set(SKYRAY_FW_MAP_ARENA_BYTES 0 CACHE STRING "Bytes of the firmware's static arena reserved for the LiDAR map")
-target_compile_definitions(skyray_fw PRIVATE SKYRAY_FW_MAP_ARENA_BYTES=${SKYRAY_FW_MAP_ARENA_BYTES})
