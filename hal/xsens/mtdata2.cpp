@@ -9,6 +9,7 @@ constexpr double kDegToRad = 0.017453292519943295;
 
 // Data identifiers with the format bits cleared (XDI_FullTypeMask 0xFFF0).
 constexpr std::uint16_t kXdiTemperature = 0x0810;
+constexpr std::uint16_t kXdiUtcTime = 0x1010;
 constexpr std::uint16_t kXdiPacketCounter = 0x1020;
 constexpr std::uint16_t kXdiSampleTimeFine = 0x1060;
 constexpr std::uint16_t kXdiSampleTimeCoarse = 0x1070;
@@ -75,6 +76,18 @@ Status decode_mtdata2(const std::uint8_t* payload, std::size_t size, MtData2& ou
         ok = item_size == 2;
         out.packet_counter = item.u16();
         bit = kXsPacketCounter;
+        break;
+      case kXdiUtcTime:
+        ok = item_size == 12;
+        out.utc.nanosecond = item.u32();
+        out.utc.year = item.u16();
+        out.utc.month = item.u8();
+        out.utc.day = item.u8();
+        out.utc.hour = item.u8();
+        out.utc.minute = item.u8();
+        out.utc.second = item.u8();
+        out.utc.flags = item.u8();
+        bit = kXsUtcTime;
         break;
       case kXdiSampleTimeFine:
         ok = item_size == 4;

@@ -33,7 +33,20 @@ enum XsensField : std::uint32_t {
   kXsStatusByte = 1u << 13,
   kXsBaroPressure = 1u << 14,
   kXsTemperature = 1u << 15,
+  kXsUtcTime = 1u << 16,
 };
+
+/// UtcTime item (XDI 0x1010): the device's UTC clock, as its GNSS receiver or
+/// an external sync gave it. flags: 0x01 time of week valid, 0x02 week number
+/// valid, 0x04 UTC valid (leap seconds known) - the u-blox NAV-TIMEUTC bits
+/// an MTi passes on.
+struct XsensUtcTime {
+  std::uint32_t nanosecond = 0;  ///< within the second, < 1e9
+  std::uint16_t year = 0;
+  std::uint8_t month = 0, day = 0, hour = 0, minute = 0, second = 0;
+  std::uint8_t flags = 0;
+};
+inline constexpr std::uint8_t kXsensUtcValid = 0x04;
 
 struct MtData2 {
   std::uint32_t present = 0;          ///< XsensField bits
@@ -53,6 +66,7 @@ struct MtData2 {
   std::uint32_t baro_pressure_pa = 0;
   std::uint32_t status_word = 0;
   std::uint8_t status_byte = 0;
+  XsensUtcTime utc;                   ///< kXsUtcTime
   XsensCoordinates orientation_frame = XsensCoordinates::kEnu;  ///< of the last orientation item
   std::uint16_t unknown_items = 0;    ///< skipped by size
 };
