@@ -30,6 +30,7 @@ add_subdirectory(posix)
 # LiDAR-aided pipeline on the host: dataset readers, run driver, reports.
 if(TARGET skyray_pipeline AND TARGET skyray_dataset)
   add_subdirectory(lidar_io)
+  add_subdirectory(streams)  # gnss.ubx / lidar.pcap / xsens dataset streams
   add_subdirectory(report)
 endif()
 

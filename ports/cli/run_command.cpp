@@ -75,7 +75,9 @@ int run_run(int argc, char** argv) {
   }
   ports::RunSummary s;
   std::string err;
-  if (!ports::run_dataset(opt, &s, &err)) {
+  const bool ok = ports::run_dataset(opt, &s, &err);
+  for (const std::string& w : s.input_warnings) std::fprintf(stderr, "skyray run: warning: %s\n", w.c_str());
+  if (!ok) {
     std::fprintf(stderr, "skyray run: %s\n", err.c_str());
     return 2;
   }

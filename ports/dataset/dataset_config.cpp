@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -51,6 +53,15 @@ bool get_vector(const Ctx& c, const YAML::Node& n, const std::string& field, std
     return fail(c.err, c.name, line_of(n), field, "expected a list of " + std::to_string(N) + " numbers");
   for (std::size_t i = 0; i < N; ++i)
     if (!get_number(c, n[i], field, &(*out)[i])) return false;
+  return true;
+}
+
+/// The raw-stream keys name files the loader checks for (a missing log is
+/// better reported here, with its line, than by the reader later).
+bool check_file(const Ctx& c, const YAML::Node& n, const std::string& field, const std::string& path) {
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
+    return fail(c.err, c.name, line_of(n), field, "file not found: " + path);
   return true;
 }
 
@@ -113,6 +124,11 @@ bool parse(const Ctx& c, const YAML::Node& doc) {
   if (g["ubx"]) {
     if (!get_string(c, g["ubx"], "gnss.ubx", &s)) return false;
     cfg.gnss_ubx = resolve(c, s);
+    // A u-blox log carries its own ephemerides: obs/nav next to it would leave
+    // two truths for the same epochs.
+    if (g["obs"] || g["nav"])
+      return fail(c.err, c.name, line_of(g["ubx"]), "gnss.ubx", "give either ubx or obs + nav, not both");
+    if (!check_file(c, g["ubx"], "gnss.ubx", cfg.gnss_ubx)) return false;
   }
   if (cfg.gnss_ubx.empty() && (cfg.gnss_obs.empty() || cfg.gnss_nav.empty()))
     return fail(c.err, c.name, line_of(g), "gnss", "needs obs and nav (or ubx)");
@@ -132,6 +148,17 @@ bool parse(const Ctx& c, const YAML::Node& doc) {
       if (cfg.lidar_model != "HDL-32E" && cfg.lidar_model != "VLP-16")
         return fail(c.err, c.name, line_of(l["model"]), "lidar.model", "expected HDL-32E or VLP-16");
     }
+    if (l["frames"] && l["pcap"])
+      return fail(c.err, c.name, line_of(l["pcap"]), "lidar.pcap", "give either frames or pcap, not both");
+    if (!l["frames"] && !l["pcap"]) return fail(c.err, c.name, line_of(l), "lidar", "needs frames or pcap");
+    if (l["pcap"]) {
+      // The packets do not say reliably which sensor sent them (byte 1205 is
+      // wrong in real captures), and the laser table depends on it.
+      if (!l["model"]) return fail(c.err, c.name, line_of(l["pcap"]), "lidar.model", "required with lidar.pcap (HDL-32E or VLP-16)");
+      if (!check_file(c, l["pcap"], "lidar.pcap", cfg.lidar_pcap)) return false;
+    } else if (l["model"]) {
+      return fail(c.err, c.name, line_of(l["model"]), "lidar.model", "only used with lidar.pcap");
+    }
   }
   const std::pair<const char*, std::string*> files[] = {{"attitude", &cfg.attitude}, {"xsens", &cfg.xsens},
                                                         {"odometry", &cfg.odometry}, {"truth", &cfg.truth},
@@ -141,6 +168,9 @@ bool parse(const Ctx& c, const YAML::Node& doc) {
     if (!get_string(c, doc[key], key, &s)) return false;
     *dst = resolve(c, s);
   }
+  if (doc["attitude"] && doc["xsens"])
+    return fail(c.err, c.name, line_of(doc["xsens"]), "xsens", "give either attitude or xsens, not both");
+  if (doc["xsens"] && !check_file(c, doc["xsens"], "xsens", cfg.xsens)) return false;
   if (const YAML::Node x = doc["extrinsics"]) {
     if (!x.IsMap()) return fail(c.err, c.name, line_of(x), "extrinsics", "expected a mapping");
     if (!check_keys(c, x, "extrinsics", {"lidar_to_body", "antenna_in_body_m"})) return false;

@@ -2,8 +2,9 @@
 add_library(skyray_report STATIC
   run_outputs.cpp
   run_driver.cpp
+  run_inputs.cpp
   svg_plot.cpp
   eval_report.cpp
 )
-target_link_libraries(skyray_report PUBLIC skyray_lidar_io skyray_dataset skyray_ports skyray_pipeline)
+target_link_libraries(skyray_report PUBLIC skyray_streams skyray_lidar_io skyray_dataset skyray_ports skyray_pipeline)
 skyray_target_options(skyray_report)

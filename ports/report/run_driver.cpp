@@ -14,12 +14,13 @@
 #include "ports/io/track_readers.hpp"
 #include "ports/lidar_io/point_file_reader.hpp"
 #include "ports/lidar_io/sensor_track_readers.hpp"
+#include "ports/report/run_inputs.hpp"
 #include "ports/report/run_outputs.hpp"
-#include "ports/rinex/rinex_nav_reader.hpp"
-#include "ports/rinex/rinex_obs_reader.hpp"
 
 namespace skyray::ports {
 namespace {
+
+constexpr double kFrameEpochSlack_s = 0.5e-3;
 
 struct MethodFiles {
   SolutionCsvWriter csv;
@@ -54,32 +55,24 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
   ParseError pe;
   DatasetConfig cfg;
   if (!load_dataset_config(opt.dataset_dir, false, &cfg, &pe)) return fail_with(err, pe);
-  if (cfg.gnss_obs.empty() || cfg.gnss_nav.empty()) {
-    *err = cfg.root + "/dataset.yaml: field 'gnss': skyray run needs obs and nav (ubx input is not supported yet)";
+  if (cfg.lidar_frames.empty() && cfg.lidar_pcap.empty()) {
+    *err = cfg.root + "/dataset.yaml: field 'lidar': skyray run needs LiDAR frames (lidar.frames or lidar.pcap)";
     return false;
   }
-  if (cfg.lidar_frames.empty()) {
-    *err = cfg.root + "/dataset.yaml: field 'lidar.frames': skyray run needs PCD/KITTI frames (pcap not supported yet)";
-    return false;
-  }
-  if (cfg.attitude.empty() || cfg.odometry.empty()) {
-    *err = cfg.root + "/dataset.yaml: field 'attitude'/'odometry': both are required (no built-in odometry yet)";
+  if ((cfg.attitude.empty() && cfg.xsens.empty()) || cfg.odometry.empty()) {
+    *err = cfg.root + "/dataset.yaml: field 'attitude'/'odometry': both are required (attitude or xsens; no built-in odometry yet)";
     return false;
   }
   NavData nav;
-  for (const std::string& f : cfg.gnss_nav)
-    if (!read_rinex_nav(f, &nav, &pe)) return fail_with(err, pe);
-  nav.finalize();
-  std::vector<FrameEntry> frames;
+  GnssInput gnss;
+  LidarInput lidar;
   std::vector<TimedPose> attitude, odometry;
-  if (!read_frames_csv(cfg.lidar_frames, &frames, &pe) || !read_attitude_csv(cfg.attitude, &attitude, &pe) ||
-      !read_poses_tum(cfg.odometry, &odometry, &pe))
+  if (!gnss.open(cfg, &nav, &summary->input_warnings, &pe) ||
+      !lidar.open(cfg, &summary->input_warnings, &pe) ||
+      !load_attitude(cfg, &attitude, &summary->input_warnings, &pe) || !read_poses_tum(cfg.odometry, &odometry, &pe))
     return fail_with(err, pe);
   std::vector<NlosTruthRow> oracle;
   if (!opt.nlos_oracle.empty() && !read_nlos_csv(opt.nlos_oracle, &oracle, &pe)) return fail_with(err, pe);
-
-  RinexObsReader reader;
-  if (!reader.open(cfg.gnss_obs, &pe)) return fail_with(err, pe);
 
   PipelineSensors sensors;
   sensors.odometry = Span<const TimedPose>(odometry.data(), odometry.size());
@@ -121,7 +114,7 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
     if (!opt.methods[m]) continue;
     const std::string base = opt.out_dir + "/" + method_name(static_cast<Method>(m));
     if (!files[m].csv.open(base + ".csv") || !files[m].nmea.open(base + ".nmea") ||
-        !files[m].pos.open(base + ".pos", cfg.gnss_obs) || !files[m].kml.open(base + ".kml", cfg.name)) {
+        !files[m].pos.open(base + ".pos", gnss.file()) || !files[m].kml.open(base + ".kml", cfg.name)) {
       *err = base + ".*: cannot write";
       return false;
     }
@@ -136,25 +129,29 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
   auto out = std::make_unique<EpochOutput>();
   std::vector<LidarPoint> points;
   std::vector<OracleLabel> labels(kMaxObsPerEpoch);
-  std::size_t next_frame = 0, oracle_cursor = 0;
+  std::size_t oracle_cursor = 0;
   const NavView view = nav.view();
   bool tum_open = false;
   while (true) {
     pe = ParseError();
-    if (!reader.next(epoch.get(), &pe)) {
+    if (!gnss.next(epoch.get(), &pe)) {
       if (pe.set) return fail_with(err, pe);
       break;
     }
     const double t = epoch->time.to_seconds();
-    // Step 1: every LiDAR frame up to the epoch enters the window.
-    while (next_frame < frames.size() && frames[next_frame].t_s <= t) {
-      if (!read_point_file(frames[next_frame].path, &points, &pe)) return fail_with(err, pe);
+    // Step 1: every LiDAR frame up to the epoch enters the window. The slack
+    // is half of frames.csv's 1 ms resolution: a frame whose first firing is
+    // stamped from packets a few microseconds after the epoch (a sweep that
+    // starts on the epoch) is the same frame a frames.csv row puts at the
+    // epoch, and must join the same epoch in both forms of the dataset.
+    double frame_t = 0.0;
+    while (lidar.peek(&frame_t) && frame_t <= t + kFrameEpochSlack_s) {
+      if (!lidar.next(&frame_t, &points, &pe)) return fail_with(err, pe);
       double extrap = 0.0;
-      const InsertReport r = pipeline->insert_frame(frames[next_frame].t_s,
-                                                    Span<const LidarPoint>(points.data(), points.size()), &extrap);
+      const InsertReport r =
+          pipeline->insert_frame(frame_t, Span<const LidarPoint>(points.data(), points.size()), &extrap);
       if (r.status == Status::kOk || r.status == Status::kCapacityExceeded) ++summary->frames_inserted;
       if (extrap > opt.params.max_extrapolation_s) ++summary->extrapolation_warnings;
-      ++next_frame;
     }
     Span<const OracleLabel> lab;
     if (!oracle.empty()) {
@@ -200,8 +197,9 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
       }
     }
   }
+  lidar.collect_warnings(&summary->input_warnings);
   if (summary->epochs == 0) {
-    *err = cfg.gnss_obs + ": no observation epochs";
+    *err = gnss.file() + ": no observation epochs";
     return false;
   }
   summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

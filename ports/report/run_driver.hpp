@@ -27,6 +27,9 @@ struct RunSummary {
   int extrapolation_warnings = 0;
   double seconds = 0.0;
   std::size_t map_bytes = 0;
+  /// Damage in the raw input streams that did not stop the run (dropped
+  /// frames, gaps), one line each naming the file; empty for clean inputs.
+  std::vector<std::string> input_warnings;
 };
 
 /// False with a one-line message (file, line, field) in *err on bad input.
