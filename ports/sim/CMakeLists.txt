@@ -15,6 +15,7 @@ add_library(skyray_sim STATIC
   velodyne_pcap_writer.cpp
   signal_path.cpp
   pose_sensors.cpp
+  xsens_stream_writer.cpp
   gnss_sim.cpp
   rinex_obs_writer.cpp
   sim_runner.cpp
@@ -22,7 +23,7 @@ add_library(skyray_sim STATIC
   rtklib_check.cpp
 )
 target_include_directories(skyray_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(skyray_sim PUBLIC skyray_ports skyray_core ccd Threads::Threads)
+target_link_libraries(skyray_sim PUBLIC skyray_ubx_tools skyray_ports skyray_hal skyray_core ccd Threads::Threads)
 target_compile_definitions(skyray_sim PRIVATE SKYRAY_SIM_DEFAULT_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 skyray_target_options(skyray_sim)
 

@@ -19,15 +19,14 @@ Eigen::Vector3d antenna_enu(const Trajectory& traj, const VehicleRig& rig, doubl
   return bp.pos_enu_m + bp.q_enu_body * rig.antenna_in_body_m;
 }
 
-bool write_attitude_csv(const std::string& path, const Trajectory& traj, const PoseOutputSpec& spec) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr) return false;
-  std::fprintf(f, "t,qw,qx,qy,qz\n");
+std::vector<AttitudeSample> simulate_attitude(const Trajectory& traj, const PoseOutputSpec& spec) {
   SimRng rng(spec.seed, Stream::kAhrs);
   const double rate = 100.0, dt = 1.0 / rate, tau = 300.0, sigma_bias = 1.0 * kDeg;
   const double phi = std::exp(-dt / tau);
   double bias = spec.noise ? rng.normal(0.0, sigma_bias) : 0.0;
   const int n = steps(spec.duration_s, rate);
+  std::vector<AttitudeSample> out;
+  out.reserve(static_cast<std::size_t>(n) + 1);
   for (int k = 0; k <= n; ++k) {
     const double t = k * dt;
     const BodyPose bp = traj.pose(t);
@@ -41,8 +40,17 @@ bool write_attitude_csv(const std::string& path, const Trajectory& traj, const P
     const Eigen::Quaterniond q = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
                                  Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
                                  Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
-    std::fprintf(f, "%.3f,%.9f,%.9f,%.9f,%.9f\n", spec.t0_gpst_s + t, q.w(), q.x(), q.y(), q.z());
+    out.push_back(AttitudeSample{t, q});
   }
+  return out;
+}
+
+bool write_attitude_csv(const std::string& path, const Trajectory& traj, const PoseOutputSpec& spec) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) return false;
+  std::fprintf(f, "t,qw,qx,qy,qz\n");
+  for (const AttitudeSample& a : simulate_attitude(traj, spec))
+    std::fprintf(f, "%.3f,%.9f,%.9f,%.9f,%.9f\n", spec.t0_gpst_s + a.t_s, a.q.w(), a.q.x(), a.q.y(), a.q.z());
   return std::fclose(f) == 0;
 }
 

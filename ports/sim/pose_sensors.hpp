@@ -12,6 +12,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/geo/wgs84.hpp"
 #include "ports/sim/trajectory.hpp"
@@ -26,6 +27,14 @@ struct PoseOutputSpec {
   bool noise = true;
   Geodetic enu_origin;
 };
+
+/// One AHRS output: drive time and rotation B -> ENU (with the noise above).
+struct AttitudeSample {
+  double t_s = 0.0;  ///< drive time (GPST = t0_gpst_s + t_s)
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+};
+/// The 100 Hz AHRS samples that attitude.csv and the Xsens stream both hold.
+std::vector<AttitudeSample> simulate_attitude(const Trajectory& traj, const PoseOutputSpec& spec);
 
 /// attitude.csv at 100 Hz: `t,qw,qx,qy,qz` (B -> ENU).
 bool write_attitude_csv(const std::string& path, const Trajectory& traj, const PoseOutputSpec& spec);

@@ -26,7 +26,7 @@ bool parse_double(const char* s, double* out) {
 void usage() {
   std::fprintf(stderr,
                "usage: skyray sim <open|medium|deep|bus> [--seed N] [--duration-s S] [--lidar HDL-32E|VLP-16]\n"
-               "                  [--pcap] [--no-lidar] [--no-gnss] [--no-noise] [--gnss-epoch 2020|2019]\n"
+               "                  [--pcap] [--ubx] [--xsens] [--no-lidar] [--no-gnss] [--no-noise] [--gnss-epoch 2020|2019]\n"
                "                  [--shared-data DIR] [--threads N] --out <dataset-dir>\n");
 }
 
@@ -59,6 +59,8 @@ int run_sim_command(int argc, char** argv) {
       ok = value(&v) && parse_u64(v, &n) && n >= 1 && n <= 64;
       opt.threads = static_cast<int>(n);
     } else if (a == "--pcap") opt.pcap = true;
+    else if (a == "--ubx") opt.ubx = true;
+    else if (a == "--xsens") opt.xsens = true;
     else if (a == "--no-lidar") opt.lidar = false;
     else if (a == "--no-gnss") opt.gnss = false;
     else if (a == "--no-noise") opt.noise = false;

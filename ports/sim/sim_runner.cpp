@@ -18,6 +18,8 @@
 #include "ports/sim/pose_sensors.hpp"
 #include "ports/sim/rinex_obs_writer.hpp"
 #include "ports/sim/velodyne_pcap_writer.hpp"
+#include "ports/sim/xsens_stream_writer.hpp"
+#include "ports/tools/rinex_ubx_stream.hpp"
 
 #ifndef SKYRAY_SIM_DEFAULT_SHARED_DATA
 #define SKYRAY_SIM_DEFAULT_SHARED_DATA "../shared/data"
@@ -104,32 +106,58 @@ bool write_objects_csv(const std::string& path, const Scene& scene) {
   return std::fclose(f) == 0;
 }
 
+/// Which files a dataset.yaml names: the decoded files (the main yaml) or the
+/// raw sensor streams where they were written (streams/dataset.yaml, whose
+/// paths lead back into the main folder through "../").
+struct YamlForm {
+  bool streams = false;
+  std::string prefix;  ///< "" for the main yaml, "../" for streams/
+};
+
 bool write_dataset_yaml(const std::string& path, const SimOptions& opt, const std::string& lidar_name,
-                        const Geodetic& origin, const std::vector<std::string>& nav_names, const VehicleRig& rig) {
+                        const Geodetic& origin, const std::vector<std::string>& nav_names, const VehicleRig& rig,
+                        const YamlForm& form) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) return false;
+  const char* p = form.prefix.c_str();
   std::fprintf(f, "format: skyray-dataset/1\n");
-  std::fprintf(f, "name: sim-%s-seed%llu\n", opt.preset.c_str(), static_cast<unsigned long long>(opt.seed));
+  std::fprintf(f, "name: sim-%s-seed%llu%s\n", opt.preset.c_str(), static_cast<unsigned long long>(opt.seed),
+               form.streams ? "-streams" : "");
   std::fprintf(f, "enu_origin: {lat_deg: %.7f, lon_deg: %.7f, height_m: %.3f}\n", origin.lat_rad * kRadToDeg,
                origin.lon_rad * kRadToDeg, origin.height_m);
   if (opt.gnss) {
-    std::fprintf(f, "gnss:\n  obs: gnss/obs.rnx\n  nav: [");
-    for (std::size_t i = 0; i < nav_names.size(); ++i) std::fprintf(f, "%sgnss/%s", i ? ", " : "", nav_names[i].c_str());
-    std::fprintf(f, "]\n");
+    if (form.streams && opt.ubx) {
+      std::fprintf(f, "gnss:\n  ubx: %sgnss/raw.ubx\n", p);
+    } else {
+      std::fprintf(f, "gnss:\n  obs: %sgnss/obs.rnx\n  nav: [", p);
+      for (std::size_t i = 0; i < nav_names.size(); ++i)
+        std::fprintf(f, "%s%sgnss/%s", i ? ", " : "", p, nav_names[i].c_str());
+      std::fprintf(f, "]\n");
+      if (opt.ubx) std::fprintf(f, "  # the same epochs and ephemerides as a u-blox log: ubx: gnss/raw.ubx (streams/dataset.yaml uses it)\n");
+    }
   }
   if (opt.lidar) {
-    std::fprintf(f, "lidar:\n  frames: lidar/frames.csv\n");
-    if (opt.pcap) std::fprintf(f, "  # the same scans as Velodyne packets: pcap: lidar/drive.pcap, model: %s\n", lidar_name.c_str());
+    if (form.streams && opt.pcap) {
+      std::fprintf(f, "lidar:\n  pcap: %slidar/drive.pcap\n  model: %s\n", p, lidar_name.c_str());
+    } else {
+      std::fprintf(f, "lidar:\n  frames: %slidar/frames.csv\n", p);
+      if (opt.pcap) std::fprintf(f, "  # the same scans as Velodyne packets: pcap: lidar/drive.pcap, model: %s\n", lidar_name.c_str());
+    }
   }
-  std::fprintf(f, "attitude: ahrs/attitude.csv\n");
-  std::fprintf(f, "odometry: odom/poses.tum\n");
+  if (form.streams && opt.xsens) {
+    std::fprintf(f, "xsens: %sahrs/mt.bin\n", p);
+  } else {
+    std::fprintf(f, "attitude: %sahrs/attitude.csv\n", p);
+    if (opt.xsens) std::fprintf(f, "# the same attitude as an Xsens MTData2 stream: xsens: ahrs/mt.bin\n");
+  }
+  std::fprintf(f, "odometry: %sodom/poses.tum\n", p);
   const Eigen::Quaterniond& q = rig.q_body_lidar;
   std::fprintf(f, "extrinsics:\n  lidar_to_body: {quat_wxyz: [%.9f, %.9f, %.9f, %.9f], translation_m: [%.3f, %.3f, %.3f]}\n",
                q.w(), q.x(), q.y(), q.z(), rig.lidar_in_body_m.x(), rig.lidar_in_body_m.y(), rig.lidar_in_body_m.z());
   std::fprintf(f, "  antenna_in_body_m: [%.3f, %.3f, %.3f]\n", rig.antenna_in_body_m.x(), rig.antenna_in_body_m.y(),
                rig.antenna_in_body_m.z());
-  std::fprintf(f, "truth: truth/truth.csv\n");
-  if (opt.gnss) std::fprintf(f, "nlos_truth: truth/nlos.csv\n");
+  std::fprintf(f, "truth: %struth/truth.csv\n", p);
+  if (opt.gnss) std::fprintf(f, "nlos_truth: %struth/nlos.csv\n", p);
   return std::fclose(f) == 0;
 }
 
@@ -263,6 +291,13 @@ bool run_sim(const SimOptions& opt, SimSummary* summary, std::string* err) {
     *err = opt.out_dir + ": cannot write the pose/truth files";
     return false;
   }
+  if (opt.xsens) {
+    summary->xsens_frames = write_xsens_stream((out / "ahrs/mt.bin").string(), scene.ego, ps);
+    if (summary->xsens_frames < 0) {
+      *err = (out / "ahrs/mt.bin").string() + ": cannot write";
+      return false;
+    }
+  }
   if (opt.lidar && !simulate_lidar(scene, rig, model, opt, t0_s, summary, err)) return false;
 
   if (opt.gnss) {
@@ -292,6 +327,26 @@ bool run_sim(const SimOptions& opt, SimSummary* summary, std::string* err) {
       fs::permissions(out / "gnss" / nav_names[i], fs::perms::owner_read | fs::perms::owner_write,
                       fs::perm_options::add, ec);
     }
+    if (opt.ubx) {
+      // The UBX log is made from obs.rnx as written (RINEX text precision), so
+      // both forms of the dataset carry the same numbers; only C/N0 is
+      // rounded to RAWX's whole dB-Hz.
+      tools::UbxStreamWriter w;
+      tools::RinexUbxStats st;
+      ports::ParseError perr;
+      const std::string ubx_path = (out / "gnss/raw.ubx").string();
+      if (!tools::rinex_to_ubx_stream((out / "gnss/obs.rnx").string(), nav, gs.systems, -1, &w, &st, &perr)) {
+        *err = perr.to_string();
+        return false;
+      }
+      std::FILE* f = std::fopen(ubx_path.c_str(), "wb");
+      const bool ok = f != nullptr && std::fwrite(w.bytes().data(), 1, w.bytes().size(), f) == w.bytes().size();
+      if (f == nullptr || std::fclose(f) != 0 || !ok) {
+        *err = ubx_path + ": cannot write";
+        return false;
+      }
+      summary->ubx_bytes = static_cast<long long>(w.bytes().size());
+    }
     double delay_sum = 0.0;
     summary->gnss_epochs = static_cast<int>(epochs.size());
     for (const GnssEpoch& ep : epochs)
@@ -315,9 +370,18 @@ bool run_sim(const SimOptions& opt, SimSummary* summary, std::string* err) {
     const long long n_nlos = summary->tracked_reflected + summary->tracked_diffracted;
     summary->mean_nlos_delay_m = n_nlos > 0 ? delay_sum / static_cast<double>(n_nlos) : 0.0;
   }
-  if (!write_dataset_yaml((out / "dataset.yaml").string(), opt, model.name, origin, nav_names, rig)) {
+  if (!write_dataset_yaml((out / "dataset.yaml").string(), opt, model.name, origin, nav_names, rig, YamlForm{})) {
     *err = (out / "dataset.yaml").string() + ": cannot write";
     return false;
+  }
+  const bool any_stream = (opt.pcap && opt.lidar) || (opt.ubx && opt.gnss) || opt.xsens;
+  if (any_stream) {
+    fs::create_directories(out / "streams", ec);
+    if (ec || !write_dataset_yaml((out / "streams/dataset.yaml").string(), opt, model.name, origin, nav_names, rig,
+                                  YamlForm{true, "../"})) {
+      *err = (out / "streams/dataset.yaml").string() + ": cannot write";
+      return false;
+    }
   }
   summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return true;
@@ -328,11 +392,11 @@ std::string format_summary(const SimSummary& s) {
   const double low_share = s.tracked_low > 0 ? 100.0 * static_cast<double>(s.tracked_low_nlos) / static_cast<double>(s.tracked_low) : 0.0;
   const double nlos_share = s.tracked > 0 ? 100.0 * static_cast<double>(s.tracked - s.tracked_los) / static_cast<double>(s.tracked) : 0.0;
   std::snprintf(buf, sizeof buf,
-                "lidar_frames %d\nlidar_points %lld\npcap_packets %lld\ngnss_epochs %d\nsat_epochs_visible %lld\n"
+                "lidar_frames %d\nlidar_points %lld\npcap_packets %lld\nubx_bytes %lld\nxsens_frames %ld\ngnss_epochs %d\nsat_epochs_visible %lld\n"
                 "tracked %lld\ntracked_los %lld\ntracked_reflected %lld\ntracked_diffracted %lld\n"
                 "not_tracked_blocked %lld\nnlos_share_pct %.1f\ntracked_below_30deg %lld\n"
                 "nlos_share_below_30deg_pct %.1f\nmean_nlos_delay_m %.2f\nwall_time_s %.1f\n",
-                s.lidar_frames, s.lidar_points, s.pcap_packets, s.gnss_epochs, s.sat_epochs_visible, s.tracked, s.tracked_los,
+                s.lidar_frames, s.lidar_points, s.pcap_packets, s.ubx_bytes, s.xsens_frames, s.gnss_epochs, s.sat_epochs_visible, s.tracked, s.tracked_los,
                 s.tracked_reflected, s.tracked_diffracted, s.not_tracked_blocked, nlos_share, s.tracked_low, low_share,
                 s.mean_nlos_delay_m, s.seconds);
   return buf;

@@ -14,6 +14,9 @@ struct SimOptions {
   std::string lidar_model = "HDL-32E";  ///< or VLP-16
   bool lidar = true;
   bool pcap = false;  ///< also write lidar/drive.pcap (Velodyne packets of the same sweeps)
+  bool ubx = false;   ///< also write gnss/raw.ubx (RXM-RAWX of obs.rnx + RXM-SFRBX of the nav files)
+  bool xsens = false; ///< also write ahrs/mt.bin (MTData2 of the attitude.csv samples)
+  // Any of the three also writes streams/dataset.yaml: the same drive with the raw streams in place of their decoded files.
   bool gnss = true;
   bool noise = true;
   std::string gnss_epoch = "2020";  ///< 2020: GPS+BDS+GAL (hk-tst-2020-f9p-static nav); 2019: GPS+BDS (hk-tst-2019-m8t-drive nav)
@@ -25,6 +28,8 @@ struct SimSummary {
   int lidar_frames = 0;
   long long lidar_points = 0;
   long long pcap_packets = 0;
+  long long ubx_bytes = 0;
+  long xsens_frames = 0;
   int gnss_epochs = 0;
   long long sat_epochs_visible = 0;   ///< above the horizon, with ephemeris
   long long tracked = 0;
@@ -42,7 +47,7 @@ bool run_sim(const SimOptions& opt, SimSummary* summary, std::string* err);
 std::string format_summary(const SimSummary& s);
 
 /// `skyray sim <preset> [--seed N] [--duration-s S] [--lidar HDL-32E|VLP-16]
-///  [--pcap] [--no-lidar] [--no-gnss] [--no-noise] [--gnss-epoch 2020|2019]
+///  [--pcap] [--ubx] [--xsens] [--no-lidar] [--no-gnss] [--no-noise] [--gnss-epoch 2020|2019]
 ///  [--shared-data DIR] [--threads N] --out <dataset-dir>`.
 /// argv[0] is the command name ("sim"), argv[1] the preset. Exit status as
 /// docs/cli.md: 0 ok, 2 bad usage/input, 1 internal fault.

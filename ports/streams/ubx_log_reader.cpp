@@ -58,6 +58,9 @@ struct UbxLogReader::EpochSink final : hal::UbxMessageSink {
     if (m.week != 0) decoder->assembler().set_reference_week(m.week);
   }
   void on_obs_epoch(const ObsEpoch& e) override {
+    // A RAWX without measurements (a receiver sends them before it tracks
+    // anything) is no epoch, as the RINEX reader skips epochs without data.
+    if (e.n == 0) return;
     if (target != nullptr) *target = e;
     got = true;
   }

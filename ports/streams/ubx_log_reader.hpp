@@ -45,7 +45,7 @@ class UbxLogReader {
   /// Reads the log and appends its ephemerides / Klobuchar / leap seconds to
   /// *nav (the caller finalizes it).
   bool open(const std::string& path, NavData* nav, ParseError* err);
-  /// Next RAWX epoch; false at the end.
+  /// Next RAWX epoch with at least one measurement; false at the end.
   bool next(ObsEpoch* epoch);
   const UbxLogStats& stats() const { return stats_; }
   /// One line per kind of damage found (empty for a clean log).

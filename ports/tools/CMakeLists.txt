@@ -1,6 +1,6 @@
 # Host tools for the ECU path: RINEX -> recorded UBX stream, and the host
 # replay of that stream through the firmware's position engine.
-add_library(skyray_ubx_tools STATIC ubx_stream_writer.cpp)
+add_library(skyray_ubx_tools STATIC ubx_stream_writer.cpp rinex_ubx_stream.cpp)
 target_link_libraries(skyray_ubx_tools PUBLIC skyray_ports skyray_hal)
 skyray_target_options(skyray_ubx_tools)
 

@@ -1,14 +1,7 @@
 // rinex_to_ubx: a RINEX observation + navigation pair -> a recorded u-blox
 // stream (RXM-SFRBX + RXM-RAWX), the input of the ECU firmware and of ubx_replay.
 //
-// Stream layout, as a receiver would produce it:
-//  1. one RAWX with no measurements 1 s before the first epoch (the receiver
-//     knows the time before it tracks anything); it gives the decoder the GPS
-//     week that resolves the 10-bit LNAV week number;
-//  2. GPS Klobuchar (LNAV subframe 4 page 18) from the RINEX header;
-//  3. per epoch: SFRBX subframes of every ephemeris that core select_kepler()
-//     picks at this epoch (on the whole RINEX navigation set) and that was not
-//     sent yet, so each record arrives before its first use; then the epoch's RAWX.
+// Stream layout, as a receiver would produce it: ports/tools/rinex_ubx_stream.hpp.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -17,10 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "core/gnss/ephemeris_select.hpp"
 #include "ports/rinex/rinex_nav_reader.hpp"
-#include "ports/rinex/rinex_obs_reader.hpp"
-#include "ports/tools/ubx_stream_writer.hpp"
+#include "ports/tools/rinex_ubx_stream.hpp"
 
 namespace {
 
@@ -72,61 +63,11 @@ int main(int argc, char** argv) {
     }
   }
   nav.finalize();
-  const NavView view = nav.view();
-  ports::RinexObsReader reader;
-  if (!reader.open(positional[0], &err)) {
+  tools::UbxStreamWriter w;
+  tools::RinexUbxStats st;
+  if (!tools::rinex_to_ubx_stream(positional[0], nav, systems, max_epochs, &w, &st, &err)) {
     std::fprintf(stderr, "rinex_to_ubx: %s\n", err.to_string().c_str());
     return 2;
-  }
-
-  tools::UbxStreamWriter w;
-  std::vector<bool> sent(nav.eph.size(), false);
-  auto epoch = std::make_unique<ObsEpoch>();
-  long epochs = 0;
-  int ephemerides = 0, unsupported = 0, meas = 0;
-  const int leap_s = nav.leap_seconds > 0 ? nav.leap_seconds : -1;
-  while (max_epochs < 0 || epochs < max_epochs) {
-    err = ports::ParseError{};
-    if (!reader.next(epoch.get(), &err)) {
-      if (err.set) {
-        std::fprintf(stderr, "rinex_to_ubx: %s\n", err.to_string().c_str());
-        return 2;
-      }
-      break;
-    }
-    if (epochs == 0) {
-      auto empty = std::make_unique<ObsEpoch>();
-      empty->time = add_s(epoch->time, -1.0);
-      w.add_rawx(*empty, leap_s);
-      if (nav.ion_gps.valid()) {
-        int prn = 1;
-        for (int i = 0; i < epoch->n; ++i)
-          if (epoch->sats[i].sat.sys == GnssSystem::kGps) {
-            prn = epoch->sats[i].sat.prn;
-            break;
-          }
-        w.add_gps_klobuchar(nav.ion_gps, prn, epoch->time.tow_s());
-      }
-    }
-    std::vector<int> need;
-    for (int i = 0; i < epoch->n; ++i) {
-      const SatId sat = epoch->sats[i].sat;
-      if ((system_bit(sat.sys) & systems) == 0) continue;
-      const int k = select_kepler(view, sat, epoch->time, false);
-      if (k >= 0 && !sent[static_cast<std::size_t>(k)]) need.push_back(k);
-    }
-    std::sort(need.begin(), need.end());
-    for (int k : need) {
-      sent[static_cast<std::size_t>(k)] = true;
-      if (w.add_ephemeris(nav.eph[static_cast<std::size_t>(k)]) == Status::kOk) ++ephemerides;
-      else ++unsupported;
-    }
-    int m = 0;
-    for (int i = 0; i < epoch->n; ++i)
-      if (system_bit(epoch->sats[i].sat.sys) & systems) epoch->sats[m++] = epoch->sats[i];
-    epoch->n = m;
-    meas += w.add_rawx(*epoch, leap_s);
-    ++epochs;
   }
   std::FILE* f = std::fopen(out_path.c_str(), "wb");
   if (f == nullptr) {
@@ -140,6 +81,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   std::fprintf(stderr, "rinex_to_ubx: %ld epochs, %d measurements, %d ephemerides (%d unsupported), %d frames, %zu bytes -> %s\n",
-               epochs, meas, ephemerides, unsupported, w.frames(), b.size(), out_path.c_str());
-  return epochs > 0 ? 0 : 2;
+               st.epochs, st.measurements, st.ephemerides, st.unsupported, w.frames(), b.size(), out_path.c_str());
+  return st.epochs > 0 ? 0 : 2;
 }
