@@ -19,14 +19,18 @@ skyray_target_options(memory_layout)
 
 set_target_properties(rinex_to_ubx ubx_replay memory_layout PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-# The LiDAR-aided ECU path on the host: dataset -> odometry/rig/Xsens streams,
-# and the replay of all five streams through the firmware's hal/app runner.
-if(TARGET skyray_lidar_io)
+# The LiDAR-aided ECU path on the host: dataset -> odometry/rig streams (needs
+# the yaml-cpp dataset loader), and the replay of the five streams through the
+# firmware's hal/app runner. The replay needs no yaml-cpp, so it also builds for
+# aarch64 (tests/tools/cross_compare_pipeline.sh); it takes the host map arena's
+# source directly rather than ports/lidar_io, which needs yaml-cpp.
+add_executable(pipeline_replay pipeline_replay.cpp ${PROJECT_SOURCE_DIR}/ports/lidar_io/map_arena.cpp)
+target_link_libraries(pipeline_replay PRIVATE skyray_hal)
+skyray_target_options(pipeline_replay)
+set_target_properties(pipeline_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+if(TARGET skyray_dataset AND TARGET skyray_lidar_io)
   add_executable(dataset_streams dataset_streams.cpp)
   target_link_libraries(dataset_streams PRIVATE skyray_dataset skyray_lidar_io skyray_hal)
   skyray_target_options(dataset_streams)
-  add_executable(pipeline_replay pipeline_replay.cpp)
-  target_link_libraries(pipeline_replay PRIVATE skyray_lidar_io skyray_hal)
-  skyray_target_options(pipeline_replay)
-  set_target_properties(dataset_streams pipeline_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_target_properties(dataset_streams PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()

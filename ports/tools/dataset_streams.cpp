@@ -1,22 +1,15 @@
-// dataset_streams: the non-GNSS byte streams of the ECU's LiDAR-aided path,
-// made from a dataset folder (docs/dataset-format.md), for the firmware
-// (ports/baremetal, --pipeline) and its host replay (pipeline_replay):
+// dataset_streams: the two inputs of the ECU's LiDAR-aided path that are not
+// device streams, made from a dataset folder (docs/dataset-format.md), for the
+// firmware (ports/baremetal, --pipeline) and its host replay (pipeline_replay):
 //   <out>/odom.bin  odom/poses.tum as 'O' pose records (hal/app/pose_record.hpp)
 //   <out>/rig.bin   dataset.yaml extrinsics as one 'R' and one 'A' record
-//   <out>/mt.bin    ahrs/attitude.csv as Xbus MTData2 (UtcTime + SampleTimeFine +
-//                   float64 Quaternion, ENU), unless the dataset already has an
-//                   Xsens stream (dataset.yaml `xsens:`), which is then copied.
-// The UBX stream comes from rinex_to_ubx, the Velodyne capture from `skyray sim --pcap`.
-#include <cmath>
+// The device streams come from the simulator: `skyray sim --pcap --ubx --xsens`
+// writes lidar/drive.pcap, gnss/raw.ubx and ahrs/mt.bin.
 #include <cstdio>
-#include <fstream>
 #include <string>
 #include <vector>
 
-#include "core/time/gnss_time.hpp"
 #include "hal/app/pose_record.hpp"
-#include "hal/xsens/mtdata2_writer.hpp"
-#include "hal/xsens/xbus_framer.hpp"
 #include "ports/dataset/dataset_config.hpp"
 #include "ports/lidar_io/sensor_track_readers.hpp"
 
@@ -35,49 +28,6 @@ bool write_records(const std::string& path, const std::vector<hal::PoseRecord>& 
   return std::fclose(f) == 0;
 }
 
-/// One MTData2 frame per attitude sample: the calendar UTC of its GPST time
-/// (valid flag set) and SampleTimeFine counting 100 us from the first sample.
-bool write_xsens(const std::string& path, const std::vector<TimedPose>& att) {
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (f == nullptr) return false;
-  const double t0 = att.empty() ? 0.0 : att[0].t_s;
-  std::uint16_t counter = 0;
-  for (const TimedPose& p : att) {
-    std::uint8_t data[128], frame[160];
-    hal::MtData2Writer w(data, sizeof data);
-    w.packet_counter(counter++);
-    w.sample_time_fine(static_cast<std::uint32_t>(std::llround((p.t_s - t0) * 1e4)));
-    const GnssTime utc = gpst_to_utc(GnssTime::from_seconds(p.t_s));
-    int y = 0, mo = 0, d = 0, h = 0, mi = 0;
-    double s = 0.0;
-    to_calendar(utc, &y, &mo, &d, &h, &mi, &s);
-    hal::XsensUtcTime u;
-    const double whole = std::floor(s);
-    u.year = static_cast<std::uint16_t>(y);
-    u.month = static_cast<std::uint8_t>(mo);
-    u.day = static_cast<std::uint8_t>(d);
-    u.hour = static_cast<std::uint8_t>(h);
-    u.minute = static_cast<std::uint8_t>(mi);
-    u.second = static_cast<std::uint8_t>(whole);
-    u.nanosecond = static_cast<std::uint32_t>(std::llround((s - whole) * 1e9));
-    u.flags = hal::kXsensUtcValid;
-    w.utc_time(u);
-    const double q[4] = {p.q.w(), p.q.x(), p.q.y(), p.q.z()};
-    w.quaternion(q, hal::XsensPrecision::kFloat64, hal::XsensCoordinates::kEnu);
-    const auto n = hal::write_xbus_frame(hal::kXbusBusIdMaster, hal::kXbusMidMtData2, data, w.size(), frame, sizeof frame);
-    if (!w.ok() || !n.ok()) return false;
-    std::fwrite(frame, 1, n.value(), f);
-  }
-  return std::fclose(f) == 0;
-}
-
-bool copy_file(const std::string& from, const std::string& to) {
-  std::ifstream in(from, std::ios::binary);
-  std::ofstream out(to, std::ios::binary);
-  out << in.rdbuf();
-  return in.good() || in.eof() ? static_cast<bool>(out) : false;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -92,8 +42,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dataset_streams: %s\n", pe.to_string().c_str());
     return 2;
   }
-  std::vector<TimedPose> odo, att;
-  if (!ports::read_poses_tum(cfg.odometry, &odo, &pe) || !ports::read_attitude_csv(cfg.attitude, &att, &pe)) {
+  std::vector<TimedPose> odo;
+  if (!ports::read_poses_tum(cfg.odometry, &odo, &pe)) {
     std::fprintf(stderr, "dataset_streams: %s\n", pe.to_string().c_str());
     return 2;
   }
@@ -120,13 +70,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "dataset_streams: %s/rig.bin: cannot write\n", out.c_str());
     return 2;
   }
-  const bool ok = cfg.xsens.empty() ? write_xsens(out + "/mt.bin", att) : copy_file(cfg.xsens, out + "/mt.bin");
-  if (!ok) {
-    std::fprintf(stderr, "dataset_streams: %s/mt.bin: cannot write\n", out.c_str());
-    return 2;
-  }
-  std::printf("dataset_streams: %zu odometry records, %zu attitude samples (%s) -> %s\n", odo.size(), att.size(),
-              cfg.xsens.empty() ? "encoded from ahrs/attitude.csv" : "copied from the dataset's Xsens stream",
-              out.c_str());
+  std::printf("dataset_streams: %zu odometry records, rig -> %s\n", odo.size(), out.c_str());
   return 0;
 }

@@ -29,11 +29,26 @@ if(NOT CMAKE_CROSSCOMPILING)
       COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/firmware_check.sh ${CMAKE_BINARY_DIR} ${_m7} hk-tst-2019)
     set_tests_properties(ecu_firmware_matches_host_hk PROPERTIES FIXTURES_REQUIRED ecu_firmware TIMEOUT 300
       LABELS realdata)
+    # The LiDAR-aided path (vlp16-small map + NlosPipeline) on a 10 s simulated VLP-16
+    # drive streamed as UBX + pcap + MTData2 + odometry (~25 s under QEMU); realdata:
+    # the simulator takes its broadcast ephemerides from ../shared/data.
+    add_test(NAME ecu_firmware_pipeline_matches_host
+      COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/firmware_pipeline_check.sh ${CMAKE_BINARY_DIR} ${_m7})
+    set_tests_properties(ecu_firmware_pipeline_matches_host PROPERTIES FIXTURES_REQUIRED ecu_firmware TIMEOUT 1200
+      LABELS realdata)
   else()
     add_test(NAME ecu_firmware_matches_host
       COMMAND sh -c "echo 'NOT BUILT: arm-none-eabi-g++ or qemu-system-arm is missing (./skyray.sh deps installs them)'; exit 77")
     set_tests_properties(ecu_firmware_matches_host PROPERTIES SKIP_RETURN_CODE 77)
   endif()
+elseif(CMAKE_SYSTEM_PROCESSOR STREQUAL "aarch64")
+  # aarch64 vs x86-64 through the pipeline: this build's pipeline_replay (under
+  # qemu-aarch64) against the host build's, which skyray.sh keeps in the parent
+  # directory (build/ and build/_a64); realdata: the simulated drive needs ../shared/data.
+  set(SKYRAY_X86_BUILD_DIR ${CMAKE_BINARY_DIR}/.. CACHE PATH "Host (x86-64) build with skyray, dataset_streams, pipeline_replay")
+  add_test(NAME ecu_cross_pipeline_x86_vs_a64
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/cross_compare_pipeline.sh ${SKYRAY_X86_BUILD_DIR} ${CMAKE_BINARY_DIR})
+  set_tests_properties(ecu_cross_pipeline_x86_vs_a64 PROPERTIES TIMEOUT 900 LABELS realdata)
 endif()
 
 # Own binary: it replaces the global allocators (tests/common/alloc_counter.hpp).
