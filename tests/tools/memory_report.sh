@@ -1,12 +1,17 @@
 #!/usr/bin/env bash
-# Regenerates docs/embedded.md: sizeof() of the ECU path's static structures
-# (x86-64 host and Cortex-M7, the latter printed by the firmware under QEMU),
-# .text/.data/.bss of core+hal per target, the firmware image's sections, and
-# the worst-case stack depth of the epoch path from GCC -fstack-usage /
-# -fcallgraph-info (Cortex-M7, MinSizeRel, the flags the ECU image is built with).
+# Regenerates docs/embedded.md: the named configurations (SKYRAY_CONFIG) and
+# their capacities, sizeof() of the ECU paths' static structures (x86-64 host,
+# hdl32-full; Cortex-M7, vlp16-small, printed by the firmware under QEMU), the
+# static RAM of each configuration against its budget, .text/.data/.bss of
+# core (+ map + pipeline) and hal per target and configuration, the firmware
+# image's sections, and the worst-case stack depth of the SPP and the
+# LiDAR-aided epoch paths from GCC -fstack-usage / -fcallgraph-info (Cortex-M7,
+# MinSizeRel, the flags the ECU image is built with).
 #   tests/tools/memory_report.sh [build-dir=build] [out=docs/embedded.md]
 # Builds what it needs: <build> (host, must be configured), <build>/_m7_report
-# (Cortex-M7 with .su/.ci files) and <build>/_a64_libs (aarch64 core+hal only).
+# (Cortex-M7 vlp16-small with .su/.ci files), <build>/_m7_hdl32_libs (Cortex-M7
+# hdl32-full libraries only: that image does not fit the board) and
+# <build>/_a64_libs (aarch64 core+hal only).
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 B=$(cd "${1:-$ROOT/build}" && pwd)
@@ -17,7 +22,7 @@ A64=$B/_a64_libs
 log() { printf '[memory_report] %s\n' "$*" >&2; }
 
 log "host tools ($B)"
-cmake --build "$B" -j "$JOBS" --target memory_layout skyray_core skyray_hal >/dev/null
+cmake --build "$B" -j "$JOBS" --target memory_layout skyray_core skyray_map skyray_pipeline skyray_hal >/dev/null
 log "Cortex-M7 with -fstack-usage -fcallgraph-info=su ($M7)"
 # Only the per-config flags are given, so the toolchain's CPU flags (CMAKE_CXX_FLAGS_INIT) stay.
 cmake -S "$ROOT" -B "$M7" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$ROOT/toolchains/arm-none-eabi-cortex-m7.cmake" \
@@ -25,6 +30,11 @@ cmake -S "$ROOT" -B "$M7" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$ROOT/toolchains/arm-
   "-DCMAKE_CXX_FLAGS_MINSIZEREL=-Os -DNDEBUG -fstack-usage -fcallgraph-info=su" \
   "-DCMAKE_C_FLAGS_MINSIZEREL=-Os -DNDEBUG -fstack-usage -fcallgraph-info=su" >/dev/null
 cmake --build "$M7" -j "$JOBS" >/dev/null
+M7H=$B/_m7_hdl32_libs
+log "Cortex-M7 hdl32-full libraries ($M7H)"
+cmake -S "$ROOT" -B "$M7H" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$ROOT/toolchains/arm-none-eabi-cortex-m7.cmake" \
+  -DCMAKE_BUILD_TYPE=MinSizeRel -DSKYRAY_HOST=OFF -DSKYRAY_CONFIG=hdl32-full >/dev/null
+cmake --build "$M7H" -j "$JOBS" --target skyray_core skyray_map skyray_pipeline skyray_hal >/dev/null
 log "aarch64 core+hal ($A64)"
 cmake -S "$ROOT" -B "$A64" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$ROOT/toolchains/aarch64-linux-gnu.cmake" \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSKYRAY_HOST=OFF >/dev/null
@@ -39,28 +49,46 @@ timeout 60 qemu-system-arm -M mps2-an500 -nographic -monitor none -serial none \
 "$B/memory_layout" >"$TMP/x86_sizes.md"
 
 # size -t prints per-object rows and a (TOTALS) row: text data bss dec hex.
-lib_row() {  # target size-tool core.a hal.a
-  local t=$1 tool=$2 core=$3 hal=$4
-  read -r ct cd cb _ < <("$tool" -t "$core" | awk '/TOTALS/{print $1, $2, $3}')
-  read -r ht hd hb _ < <("$tool" -t "$hal" | awk '/TOTALS/{print $1, $2, $3}')
-  printf '| %s | %d | %d | %d | %d | %d | %d | %.1f KiB |\n' "$t" "$ct" "$cd" "$cb" "$ht" "$hd" "$hb" \
+# "core" = core/ with core/map and core/pipeline (skyray_core + skyray_map + skyray_pipeline).
+lib_row() {  # target config size-tool build-dir
+  local t=$1 c=$2 tool=$3 d=$4
+  read -r ct cd cb _ < <("$tool" -t "$d/core/libskyray_core.a" "$d/core/map/libskyray_map.a" \
+    "$d/core/pipeline/libskyray_pipeline.a" | awk '/TOTALS/{print $1, $2, $3}')
+  read -r ht hd hb _ < <("$tool" -t "$d/hal/libskyray_hal.a" | awk '/TOTALS/{print $1, $2, $3}')
+  printf '| %s | %s | %d | %d | %d | %d | %d | %d | %.1f KiB |\n' "$t" "$c" "$ct" "$cd" "$cb" "$ht" "$hd" "$hb" \
     "$(awk "BEGIN{print ($ct + $ht) / 1024}")"
 }
-m7_text_kib=$(arm-none-eabi-size -t "$M7/core/libskyray_core.a" "$M7/hal/libskyray_hal.a" | awk '/TOTALS/{printf "%.1f", $1/1024}')
+m7_text_kib=$(arm-none-eabi-size -t "$M7/core/libskyray_core.a" "$M7/core/map/libskyray_map.a" \
+  "$M7/core/pipeline/libskyray_pipeline.a" "$M7/hal/libskyray_hal.a" | awk '/TOTALS/{printf "%.1f", $1/1024}')
 sec() { arm-none-eabi-size -A "$M7/skyray_fw.elf" | awk -v s="$1" '$1==s{print $2}'; }
 fw_text=$(sec .text); fw_data=$(sec .data); fw_bss=$(sec .bss); fw_arena=$(sec .arena)
 fw_heap=$(sec .heap); fw_stack=$(sec .stack)
 fw_ram=$((fw_data + fw_bss + fw_heap + fw_stack))
 gnss_arena=$(grep -o 'GNSS/HAL arena total\*\* | \*\*[0-9]*' "$TMP/m7_sizes.md" | grep -o '[0-9]*$')
+pipe_fw=$(grep -o 'PipelineFirmware (runner + map + 4 rings) | [0-9]*' "$TMP/m7_sizes.md" | grep -o '[0-9]*$')
+m7_map=$(grep -o '^| ConfiguredMapStorage (sliding-window map) | [0-9]*' "$TMP/m7_sizes.md" | grep -o '[0-9]*$')
+x86_total=$(grep -o 'LiDAR-aided static total (hdl32-full)\*\* | \*\*[0-9]*' "$TMP/x86_sizes.md" | grep -o '[0-9]*$')
+x86_map=$(grep -o '^| ConfiguredMapStorage (sliding-window map) | [0-9]*' "$TMP/x86_sizes.md" | grep -o '[0-9]*$')
+# Both configurations' capacities, from the generated headers of the two builds.
+cfgval() { grep -o "k$2 = [^;]*" "$1/generated/skyray/config.hpp" | sed 's/.* = //; s/"//g'; }
+cap_row() {  # constant, why
+  printf '| `k%s` | %s | %s | %s |\n' "$1" "$(cfgval "$M7" "$1")" "$(cfgval "$B" "$1")" "$2"
+}
 
-ROOTS=("main" "skyray::hal::UbxFramerBase::feed" "skyray::hal::UbxPositionEngine::process_epoch" "skyray::SppSolver::solve")
-INDIRECT="UbxFramerBase::parse_buffer=UbxDecoder::FrameAdapter::on_ubx_frame;UbxFramerBase::flush=UbxDecoder::FrameAdapter::on_ubx_frame;UbxDecoder::on_frame=UbxPositionEngine::SinkAdapter::on_;UbxPositionEngine::process_epoch=SemihostingOutput::on_position"
+ROOTS=("main" "skyray::hal::UbxFramerBase::feed" "skyray::hal::UbxPositionEngine::process_epoch" "skyray::SppSolver::solve"
+       "::step(skyray::hal::EpochOutputSink*)" "skyray::hal::LidarAidedEngine::process_held_epoch"
+       "skyray::NlosPipeline::process_epoch" "skyray::hal::LidarAidedEngine::add_frame" "skyray::SlidingWindowMap::insert_frame")
+INDIRECT="UbxFramerBase::parse_buffer=UbxDecoder::FrameAdapter::on_ubx_frame;UbxFramerBase::flush=UbxDecoder::FrameAdapter::on_ubx_frame;UbxDecoder::on_frame=UbxPositionEngine::SinkAdapter::on_,LidarAidedEngine::SinkAdapter::on_;UbxPositionEngine::process_epoch=SemihostingOutput::on_position;::step(skyray::hal::EpochOutputSink*)=SemihostingLines::on_epoch,ReceivePath;::fill_=ReceivePath;::refill=ReceivePath"
 python3 "$ROOT/tests/tools/firmware_stack_depth.py" "$M7" "${ROOTS[@]}" --indirect "$INDIRECT" >"$TMP/stack.md"
 log "firmware vs host replay"
 cmake --build "$B" -j "$JOBS" --target rinex_to_ubx ubx_replay >/dev/null
 "$ROOT/tests/tools/firmware_check.sh" "$B" "$M7" 2>/dev/null | sed 's/^/    /' >"$TMP/check.txt"
 "$ROOT/tests/tools/firmware_check.sh" "$B" "$M7" hk-tst-2019 2>/dev/null | sed 's/^/    /' >>"$TMP/check.txt" ||
   echo "    hk-tst-2019: not run (shared data absent)" >>"$TMP/check.txt"
+log "LiDAR-aided firmware vs host replay (simulated drive)"
+cmake --build "$B" -j "$JOBS" --target skyray dataset_streams pipeline_replay >/dev/null
+"$ROOT/tests/tools/firmware_pipeline_check.sh" "$B" "$M7" 2>/dev/null | sed 's/^/    /' >"$TMP/pcheck.txt" ||
+  echo "    not run (shared data absent: the simulator needs its broadcast ephemerides)" >"$TMP/pcheck.txt"
 log "engine vs rnx2rtkp (ecu_engine_realdata_test)"
 cmake --build "$B" -j "$JOBS" --target ecu_engine_realdata_test >/dev/null
 rtk=$("$B/tests/unit/ecu/ecu_engine_realdata_test" 2>/dev/null | grep -o 'worst 3D difference.*' | paste -sd ';' - | sed 's/;/; /g')
@@ -88,6 +116,7 @@ fi
 log "libm probe (newlib vs glibc)"
 "$ROOT/tests/tools/firmware_libm_probe.sh" >"$TMP/libm.md"
 mib() { awk "BEGIN{printf \"%.3f\", $1 / 1048576}"; }
+verdict() { [ "$1" -le $(($2 * 1048576)) ] && echo "≤ (met)" || echo "> (NOT MET)"; }
 
 {
   cat <<HDR
@@ -109,8 +138,18 @@ build/ubx_replay build/geonet20.ubx [--systems GC] [--chunk N]    # host replay,
 qemu-system-arm -M mps2-an500 -nographic -semihosting-config \\
   enable=on,target=native,arg=skyray_fw,arg=build/geonet20.ubx -kernel build/_m7/skyray_fw.elf
 tests/tools/firmware_check.sh build build/_m7 [geonet|hk-tst-2019] # firmware vs host
+tests/tools/sim_streams.sh build /tmp/s                            # 10 s simulated VLP-16 drive as 5 streams
+build/pipeline_replay \$(tests/tools/sim_streams.sh build /tmp/s) --model VLP-16 [--capacity F:P:S:B] [--frame-points N]
+qemu-system-arm -M mps2-an500 -nographic -semihosting-config enable=on,target=native,arg=skyray_fw,arg=--pipeline,\\
+  arg=/tmp/s/sim/gnss/raw.ubx,arg=/tmp/s/sim/lidar/drive.pcap,arg=/tmp/s/sim/ahrs/mt.bin,arg=/tmp/s/odom.bin,arg=/tmp/s/rig.bin \\
+  -kernel build/_m7/skyray_fw.elf                                 # LiDAR-aided firmware (vlp16-small)
+tests/tools/firmware_pipeline_check.sh build build/_m7              # LiDAR-aided firmware vs host replay
+tests/tools/cross_compare_pipeline.sh build build/_a64              # aarch64 vs x86-64 through the pipeline
 tests/tools/memory_report.sh build docs/embedded.md                # this file
 \`\`\`
+
+Pipeline lines (\`hal/app/pipeline_line.hpp\`): per epoch four \`<method>,<position line>\` (wls, wls-ne,
+r-wls, cr-wls) and \`classes,t_s,satellites,nlos,corrected\`.
 
 Line format (\`hal/app/position_line.hpp\`): \`t_s,x_m,y_m,z_m,status,xbits,ybits,zbits\` with t in GPST
 seconds since 1980-01-06, ECEF metres to 0.1 mm, then the IEEE-754 bits of x, y, z in hex.
@@ -148,25 +187,87 @@ $(sed 's/^/  /' "$TMP/libm.md")
   broadcast values while rnx2rtkp uses RINEX's 12-digit prints (M0 = 2.47111681993 rad is 1e-11 rad,
   0.3 mm along-track, away from the broadcast value).
 
+## The LiDAR-aided firmware path (\`skyray_fw --pipeline\`, configuration vlp16-small)
+
+\`\`\`
+UBX UART ISR stub ─────▶ ByteRing<kUbxRingBytes>   ─▶ UbxDecoder ──────────────▶ LidarAidedEngine ─▶ 4 method lines
+Ethernet ISR stub (pcap) ▶ ByteRing<kLidarRingBytes> ─▶ CaptureReader+UDP+VelodyneFrameSource ─┤  (map + NlosPipeline)
+Xsens UART ISR stub ───▶ ByteRing<kXsensRingBytes> ─▶ XsensAttitudeSource (MTData2) ──────────┤
+odometry link stub ────▶ ByteRing<kOdometryRingBytes> ▶ PoseRecordDecoder ('O' records) ────────┘
+                         (semihosting files)          hal/app/lidar_aided_runner.hpp: one item per stream, time order
+\`\`\`
+
+- \`hal/app/lidar_aided_runner.hpp\` decodes one item per stream and dispatches the item with the smallest
+  key once every live stream holds one (keys: a sample's time; a LiDAR frame's or an epoch's time
+  + 0.2 s sensor wait), so the calls into the engine do not depend on how the bytes were chunked.
+  \`ports/tools/pipeline_replay\` (host, any configuration, capacities at run time) runs the same class.
+- Input: \`tests/tools/sim_streams.sh\`: \`skyray sim medium --seed 1 --duration-s 10 --lidar VLP-16 --pcap
+  --ubx --xsens\` (gnss/raw.ubx, lidar/drive.pcap, ahrs/mt.bin) and \`dataset_streams\` (odom/poses.tum as
+  'O' pose records, the extrinsics as 'R'/'A' records: \`hal/app/pose_record.hpp\`). Odometry is not a
+  device stream: on the car it comes from the scan-to-map registration (issue 8); here it is replayed.
+- \`tests/tools/firmware_pipeline_check.sh\` (ctest \`ecu_firmware_pipeline_matches_host\`, label realdata:
+  the simulator's ephemerides come from ../shared/data) reads the firmware's capacities (\`skyray_fw
+  --config\`), runs the host replay with them and requires identical times, statuses and NLOS counts and
+  positions within 1e-6 m. Today's run:
+
+$(cat "$TMP/pcheck.txt")
+
+  Not bit-identical for the libm reason above (newlib vs glibc); the classification (ray marching,
+  reflector search) is identical on every epoch.
+
+## Named configurations (\`-DSKYRAY_CONFIG=vlp16-small|hdl32-full\`)
+
+\`cmake/skyray_configs.cmake\` holds the table; the chosen one is written into ONE generated header,
+\`<build>/generated/skyray/config.hpp\` (\`skyray::config::k...\`), from which every fixed capacity of core/,
+hal/app/, the firmware and the host map arena's defaults come. The host defaults to hdl32-full, a
+bare-metal build to vlp16-small. Values below are read from the two builds' generated headers.
+
+| capacity | vlp16-small | hdl32-full | why |
+|---|---:|---:|---|
+$(cap_row LidarModel "sensor the frame sizes are for; the firmware's Velodyne decoder model")
+$(cap_row WindowFrames "N_sw: the paper's 200 (20 s at 10 Hz); 30 frames = 3 s keeps the window under 16 MiB (the medium-canyon 60-90 deg false alarms come from 1-5 s old points, docs/pipeline.md, so a short window costs little)")
+$(cap_row PointsPerFrame "frame slot: a 10 Hz VLP-16 sweep has at most 16 x 1800 = 28 800 returns; HDL-32E ~69 k returns, 39 904 stored after the range/ego/ground filters on the 60 s medium drive (x1.6 margin)")
+$(cap_row VoxelSizeM "hash voxel edge = the paper's 0.5 m march step (the coarse setting; 0.25 m would need 8x the slots)")
+$(cap_row GridSlots "power of two, x 0.85 load: VLP-16 30-frame window peaks at 37 k voxels (55.7 k allowed), HDL-32E 200-frame window at 127 k (446 k allowed)")
+$(cap_row BrickSlots "occupied 8^3-voxel bricks (power of two, x 0.85 load): ~1 k (VLP-16 window) and 2.1 k (HDL-32E) measured")
+$(cap_row RevolutionPoints "Velodyne revolution buffer (two of them): one full sweep of the sensor")
+$(cap_row MaxObsPerEpoch "satellites per epoch: GPS + Galileo + BeiDou + QZSS in view in Hong Kong stay below 64")
+$(cap_row EphemerisCapacity "Keplerian records: about two uploads per satellite of GPS + Galileo + BeiDou")
+$(cap_row UbxRingBytes "UBX UART ring: ~0.5 s of RAWX + SFRBX at 115 200 Bd")
+$(cap_row LidarRingBytes "Ethernet ring: 13 Velodyne records (~17 ms at 754 packets/s)")
+$(cap_row XsensRingBytes "Xsens UART ring: ~0.4 s of MTData2 at 100 Hz")
+$(cap_row OdometryRingBytes "odometry link ring: 28 pose records (2.8 s at 10 Hz)")
+$(cap_row AttitudeSamples "attitude history for interpolation: 5 s at 100 Hz (the runner needs 0.2 s)")
+$(cap_row OdometrySamples "odometry history: 6 s at 10 Hz")
+
+The brick torus (\`kBrickCells\` = 128 x 128 x 32 counters, 2 MiB, core/map/voxel_grid.hpp) is the same in
+both: its size only changes how often a ray can skip empty space (aliasing), not a result; it stays
+with the map's internals.
+
 ## Static structures (sizeof, bytes)
 
-Cortex-M7 (printed by \`skyray_fw --sizes\` under QEMU):
+Cortex-M7, vlp16-small (printed by \`skyray_fw --sizes\` under QEMU):
 
 $(cat "$TMP/m7_sizes.md")
 
-x86-64 host (\`memory_layout\`):
+x86-64 host, hdl32-full (\`memory_layout\`; 64-bit sizes, an upper bound for the 32-bit ECU):
 
 $(cat "$TMP/x86_sizes.md")
 
-## Code and data of core + hal per target (bytes, \`size -t\` of the static libraries)
+## Code and data of core + hal per target and configuration (bytes, \`size -t\` of the static libraries)
 
-| target | core .text | core .data | core .bss | hal .text | hal .data | hal .bss | core+hal .text |
-|---|---:|---:|---:|---:|---:|---:|---:|
-$(lib_row "Cortex-M7 (-Os)" arm-none-eabi-size "$M7/core/libskyray_core.a" "$M7/hal/libskyray_hal.a")
-$(lib_row "aarch64 (-O2)" aarch64-linux-gnu-size "$A64/core/libskyray_core.a" "$A64/hal/libskyray_hal.a")
-$(lib_row "x86-64 (-O2)" size "$B/core/libskyray_core.a" "$B/hal/libskyray_hal.a")
+"core" is core/ with core/map and core/pipeline.
+
+| target | configuration | core .text | core .data | core .bss | hal .text | hal .data | hal .bss | core+hal .text |
+|---|---|---:|---:|---:|---:|---:|---:|---:|
+$(lib_row "Cortex-M7 (-Os)" vlp16-small arm-none-eabi-size "$M7")
+$(lib_row "Cortex-M7 (-Os)" hdl32-full arm-none-eabi-size "$M7H")
+$(lib_row "aarch64 (-O2)" hdl32-full aarch64-linux-gnu-size "$A64")
+$(lib_row "x86-64 (-O2)" hdl32-full size "$B")
 
 Library totals are before \`--gc-sections\`; the linked firmware keeps only what the epoch path reaches.
+No library has a static buffer (.bss): every capacity-sized structure is an object the caller places
+(the firmware's arena), so the configuration changes the arena, not the libraries.
 
 **Budget: \`.text\` of core+hal on Cortex-M7 ≤ 512 KiB — measured ${m7_text_kib} KiB.**
 
@@ -183,23 +284,32 @@ Library totals are before \`--gc-sections\`; the linked firmware keeps only what
 
 ## Static RAM per configuration
 
-| configuration | budget | GNSS/HAL (measured) | LiDAR map | total |
-|---|---:|---:|---:|---:|
-| vlp16-small | 16 MiB | $(mib $((fw_ram + fw_arena))) MiB | _reserved: map branch_ | _pending_ |
-| hdl32-full | 110 MiB | $(mib $((fw_ram + fw_arena))) MiB | _reserved: map branch_ | _pending_ |
+| configuration | budget | static RAM | of which the LiDAR map | measured on |
+|---|---:|---:|---:|---|
+| vlp16-small | 16 MiB | $(mib $((fw_ram + fw_arena))) MiB | $(mib "$m7_map") MiB | Cortex-M7 firmware image: .data + .bss + heap reserve + stack + arena |
+| hdl32-full | 110 MiB | $(mib "$x86_total") MiB | $(mib "$x86_map") MiB | x86-64 sizeof of the LiDAR-aided objects (runner + map + rings) |
 
-GNSS/HAL = firmware .data + .bss + heap reserve + stack + arena ($fw_ram + $fw_arena bytes; the arena's
-GNSS objects alone are ${gnss_arena} bytes). The map's capacities are being written on another branch:
-the firmware reserves \`SKYRAY_FW_MAP_ARENA_BYTES\` (0 today) in the same arena, and the static_assert in
-\`firmware_main.cpp\` fails the build if the arena outgrows the 16 MiB PSRAM of the QEMU board.
-The hdl32-full budget (110 MiB) does not fit this board's PSRAM: that configuration needs the real ECU's RAM map.
+**Budgets**: vlp16-small $(mib $((fw_ram + fw_arena))) MiB $(verdict $((fw_ram + fw_arena)) 16) 16 MiB; hdl32-full $(mib "$x86_total") MiB $(verdict "$x86_total" 110) 110 MiB.
+
+vlp16-small = firmware .data + .bss + heap reserve + stack ($fw_ram bytes, RAM at 0x20000000) + the
+arena ($fw_arena bytes, PSRAM at 0x60000000), which holds the larger of the SPP firmware objects
+(${gnss_arena} bytes) and \`PipelineFirmware\` ($pipe_fw bytes: runner, map, four rings). QEMU's
+mps2-an500 model has 4 MiB at 0x00000000 (code), 4 MiB at 0x20000000 and 16 MiB PSRAM at 0x60000000;
+the arena fits the PSRAM with $(mib $((16777216 - fw_arena))) MiB to spare (static_assert in
+\`firmware_main.cpp\` and the linker's region check fail the build otherwise).
+hdl32-full does not fit this board (108 MiB > the 24 MiB the model has): its figure is the sum of its
+structures' sizes on x86-64 (pointers and alignment make them no smaller than on the 32-bit ECU); its
+Cortex-M7 libraries are built (table above) but no image is linked.
 
 ## Worst-case stack depth (Cortex-M7, \`-fstack-usage\` + \`-fcallgraph-info=su\`)
 
 Sum of static frames along the deepest call chain below each root (\`tests/tools/firmware_stack_depth.py\`).
 Virtual calls are resolved by hand to the only implementations the firmware links:
-framer → \`UbxDecoder::FrameAdapter\`, decoder → \`UbxPositionEngine::SinkAdapter\`,
-engine → \`SemihostingOutput\`.
+framer → \`UbxDecoder::FrameAdapter\`, decoder → \`UbxPositionEngine::SinkAdapter\` or
+\`LidarAidedEngine::SinkAdapter\`, engine → \`SemihostingOutput\`, runner → \`ReceivePath::read\` and
+\`SemihostingLines::on_epoch\`. The LiDAR-aided epoch is \`LidarAidedRunner::step\` (one dispatch: a
+frame insert or an epoch), \`LidarAidedEngine::process_held_epoch\` (the pipeline epoch: WLS, ray march,
+reflector search, three more solves) and \`add_frame\` (map insert with carving).
 
 | root | bytes | deepest chain (frame bytes) |
 |---|---:|---|
