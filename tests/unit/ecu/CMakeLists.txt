@@ -1,7 +1,7 @@
 # ECU firmware path: hal/app engine pieces, the engine on real data against
 # RTKLIB, and the Cortex-M7 firmware under QEMU against the host replay.
 skyray_add_gtest(ecu_unit_test
-  SOURCES ephemeris_table_test.cpp byte_ring_test.cpp position_line_test.cpp
+  SOURCES ephemeris_table_test.cpp byte_ring_test.cpp position_line_test.cpp pipeline_path_test.cpp
   LIBS skyray_hal)
 find_package(Threads REQUIRED)
 target_link_libraries(ecu_unit_test PRIVATE Threads::Threads)
