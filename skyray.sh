@@ -81,6 +81,8 @@ run_tests() {
   configure_build build/_a64 -DCMAKE_TOOLCHAIN_FILE="$ROOT/toolchains/aarch64-linux-gnu.cmake" \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSKYRAY_BENCH=OFF
   if ((have_data)); then
+    # Includes ecu_cross_pipeline_x86_vs_a64 (tests/tools/cross_compare_pipeline.sh): a simulated
+    # VLP-16 drive through the NLOS pipeline on aarch64 vs x86-64 (build/), bit for bit.
     ctest --test-dir build/_a64 --output-on-failure -j "$JOBS"
     tests/tools/cross_compare.sh build build/_a64
   else
