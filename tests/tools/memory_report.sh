@@ -116,7 +116,9 @@ fi
 log "libm probe (newlib vs glibc)"
 "$ROOT/tests/tools/firmware_libm_probe.sh" >"$TMP/libm.md"
 mib() { awk "BEGIN{printf \"%.3f\", $1 / 1048576}"; }
-verdict() { [ "$1" -le $(($2 * 1048576)) ] && echo "≤ (met)" || echo "> (NOT MET)"; }
+budget() {  # bytes, budget MiB
+  if [ "$1" -le $(($2 * 1048576)) ]; then echo "$(mib "$1") MiB ≤ $2 MiB: met"; else echo "$(mib "$1") MiB > $2 MiB: NOT MET"; fi
+}
 
 {
   cat <<HDR
@@ -289,7 +291,7 @@ No library has a static buffer (.bss): every capacity-sized structure is an obje
 | vlp16-small | 16 MiB | $(mib $((fw_ram + fw_arena))) MiB | $(mib "$m7_map") MiB | Cortex-M7 firmware image: .data + .bss + heap reserve + stack + arena |
 | hdl32-full | 110 MiB | $(mib "$x86_total") MiB | $(mib "$x86_map") MiB | x86-64 sizeof of the LiDAR-aided objects (runner + map + rings) |
 
-**Budgets**: vlp16-small $(mib $((fw_ram + fw_arena))) MiB $(verdict $((fw_ram + fw_arena)) 16) 16 MiB; hdl32-full $(mib "$x86_total") MiB $(verdict "$x86_total" 110) 110 MiB.
+**Budgets**: vlp16-small $(budget $((fw_ram + fw_arena)) 16); hdl32-full $(budget "$x86_total" 110).
 
 vlp16-small = firmware .data + .bss + heap reserve + stack ($fw_ram bytes, RAM at 0x20000000) + the
 arena ($fw_arena bytes, PSRAM at 0x60000000), which holds the larger of the SPP firmware objects
@@ -297,7 +299,7 @@ arena ($fw_arena bytes, PSRAM at 0x60000000), which holds the larger of the SPP 
 mps2-an500 model has 4 MiB at 0x00000000 (code), 4 MiB at 0x20000000 and 16 MiB PSRAM at 0x60000000;
 the arena fits the PSRAM with $(mib $((16777216 - fw_arena))) MiB to spare (static_assert in
 \`firmware_main.cpp\` and the linker's region check fail the build otherwise).
-hdl32-full does not fit this board (108 MiB > the 24 MiB the model has): its figure is the sum of its
+hdl32-full does not fit this board ($(mib "$x86_total") MiB > the 24 MiB of RAM the model has): its figure is the sum of its
 structures' sizes on x86-64 (pointers and alignment make them no smaller than on the 32-bit ECU); its
 Cortex-M7 libraries are built (table above) but no image is linked.
 
