@@ -37,6 +37,9 @@ class PcapReplayPort final : public BytePort {
   Status capture_status() const { return reader_->status(); }
   /// Bytes of the file consumed so far (the offset of a structural error).
   std::uint64_t offset() const { return offset_; }
+  /// After kEnd: the file stopped inside a record (a cut-off capture), which
+  /// reads as a plain end otherwise.
+  bool ended_inside_record() const { return eof_ && !reader_->at_boundary(); }
 
  private:
   ReadChunk do_read(std::uint8_t* buf, std::size_t capacity, int timeout_ms) override;

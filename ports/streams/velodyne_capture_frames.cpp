@@ -60,7 +60,7 @@ bool VelodyneCaptureFrameReader::fill() {
   while (!s.have_pending && !s.ended) {
     const ReadChunk c = s.port->read(s.buf.data(), s.buf.size(), 0);
     if (c.status == PortStatus::kEnd || c.status == PortStatus::kError) {
-      if (c.status == PortStatus::kError)
+      if (c.status == PortStatus::kError || s.port->ended_inside_record())
         warnings_.push_back(s.path + ": byte offset " + std::to_string(s.port->offset()) +
                             ": broken capture record (truncated or corrupted); LiDAR frames after it are missing");
       s.ended = true;

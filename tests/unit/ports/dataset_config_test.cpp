@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <string>
+
 #include "ports/dataset/dataset_config.hpp"
 
 namespace skyray::ports {
@@ -78,6 +81,55 @@ TEST(DatasetConfig, BadInputsNameLineAndField) {
     EXPECT_FALSE(parse_dataset_config(k.text, "d.yaml", "/x", false, &c, &err)) << k.text;
     EXPECT_TRUE(err.set);
     EXPECT_EQ(err.field, k.field) << k.text << " -> " << err.to_string();
+  }
+}
+
+// The raw-stream keys (gnss.ubx, lidar.pcap + model, xsens): each one or its
+// decoded-file form, never both, and the stream file must exist.
+TEST(DatasetConfig, RawStreamKeysAreExclusiveAndMustExist) {
+  const std::string dir = ::testing::TempDir();
+  for (const char* f : {"raw.ubx", "drive.pcap", "mt.bin"}) {
+    std::FILE* fp = std::fopen((dir + "/" + f).c_str(), "wb");
+    ASSERT_NE(fp, nullptr);
+    std::fclose(fp);
+  }
+  const std::string good =
+      "format: skyray-dataset/1\ngnss: {ubx: raw.ubx}\nlidar: {pcap: drive.pcap, model: VLP-16}\nxsens: mt.bin\n"
+      "odometry: o.tum\n";
+  DatasetConfig c;
+  ParseError err;
+  ASSERT_TRUE(parse_dataset_config(good, "d.yaml", dir, true, &c, &err)) << err.to_string();
+  EXPECT_EQ(c.gnss_ubx, dir + "/raw.ubx");
+  EXPECT_TRUE(c.gnss_obs.empty());
+  EXPECT_EQ(c.lidar_pcap, dir + "/drive.pcap");
+  EXPECT_EQ(c.lidar_model, "VLP-16");
+  EXPECT_EQ(c.xsens, dir + "/mt.bin");
+  EXPECT_TRUE(c.attitude.empty());
+
+  struct Case {
+    std::string text;
+    const char* field;
+    const char* says;
+  } cases[] = {
+      {"format: skyray-dataset/1\ngnss: {ubx: raw.ubx, obs: a, nav: b}\n", "gnss.ubx", "not both"},
+      {"format: skyray-dataset/1\ngnss: {ubx: missing.ubx}\n", "gnss.ubx", "file not found"},
+      {"format: skyray-dataset/1\ngnss: {ubx: raw.ubx}\nlidar: {frames: f.csv, pcap: drive.pcap, model: VLP-16}\n",
+       "lidar.pcap", "not both"},
+      {"format: skyray-dataset/1\ngnss: {ubx: raw.ubx}\nlidar: {pcap: drive.pcap}\n", "lidar.model", "required"},
+      {"format: skyray-dataset/1\ngnss: {ubx: raw.ubx}\nlidar: {frames: f.csv, model: VLP-16}\n", "lidar.model",
+       "only used with"},
+      {"format: skyray-dataset/1\ngnss: {ubx: raw.ubx}\nlidar: {}\n", "lidar", "needs frames or pcap"},
+      {"format: skyray-dataset/1\ngnss: {ubx: raw.ubx}\nlidar: {pcap: gone.pcap, model: HDL-32E}\n", "lidar.pcap",
+       "file not found"},
+      {"format: skyray-dataset/1\ngnss: {ubx: raw.ubx}\nattitude: a.csv\nxsens: mt.bin\n", "xsens", "not both"},
+      {"format: skyray-dataset/1\ngnss: {ubx: raw.ubx}\nxsens: nothing.bin\n", "xsens", "file not found"},
+  };
+  for (const Case& k : cases) {
+    ParseError e;
+    EXPECT_FALSE(parse_dataset_config(k.text, "d.yaml", dir, false, &c, &e)) << k.text;
+    EXPECT_EQ(e.field, k.field) << k.text << " -> " << e.to_string();
+    EXPECT_NE(e.message.find(k.says), std::string::npos) << e.to_string();
+    EXPECT_GT(e.line, 1) << e.to_string();
   }
 }
 
