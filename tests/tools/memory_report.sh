@@ -89,6 +89,12 @@ log "LiDAR-aided firmware vs host replay (simulated drive)"
 cmake --build "$B" -j "$JOBS" --target skyray dataset_streams pipeline_replay >/dev/null
 "$ROOT/tests/tools/firmware_pipeline_check.sh" "$B" "$M7" 2>/dev/null | sed 's/^/    /' >"$TMP/pcheck.txt" ||
   echo "    not run (shared data absent: the simulator needs its broadcast ephemerides)" >"$TMP/pcheck.txt"
+if [ -x "$B/_a64/pipeline_replay" ]; then
+  "$ROOT/tests/tools/cross_compare_pipeline.sh" "$B" "$B/_a64" 2>&1 | sed 's/^/    /' >"$TMP/xcheck.txt" ||
+    echo "    FAILED or not run (see above)" >>"$TMP/xcheck.txt"
+else
+  echo "    not run: $B/_a64/pipeline_replay is not built (./skyray.sh test builds it)" >"$TMP/xcheck.txt"
+fi
 log "engine vs rnx2rtkp (ecu_engine_realdata_test)"
 cmake --build "$B" -j "$JOBS" --target ecu_engine_realdata_test >/dev/null
 rtk=$("$B/tests/unit/ecu/ecu_engine_realdata_test" 2>/dev/null | grep -o 'worst 3D difference.*' | paste -sd ';' - | sed 's/;/; /g')
@@ -216,6 +222,22 @@ $(cat "$TMP/pcheck.txt")
 
   Not bit-identical for the libm reason above (newlib vs glibc); the classification (ray marching,
   reflector search) is identical on every epoch.
+
+## aarch64 vs x86-64 through the pipeline
+
+\`tests/tools/cross_compare_pipeline.sh <host-build> <a64-build>\` (ctest \`ecu_cross_pipeline_x86_vs_a64\`
+in \`build/_a64\`, label realdata, run by \`./skyray.sh test\`): the same simulated drive through
+\`pipeline_replay\` (hal/app runner, core/map, core/pipeline, all four methods) built for x86-64 and for
+aarch64 (under qemu-aarch64), and requires **bit-identical** lines. Why bit identity can be asked
+for here and not against the firmware: both builds compile with \`-fno-associative-math
+-ffp-contract=off\` (every arithmetic operation rounds the same) and link the same glibc 2.36 libm.
+The libm part is observed rather than guaranteed (glibc selects FMA variants of sin/cos/exp/log on
+x86-64 at run time and is itself built with fused operations on aarch64); a last-bit difference
+would fail the check, which would then have to fall back to the 1e-6 m bound. The script also
+requires the x86-64 output to be identical with 7-byte reads (the runner's order does not depend
+on chunking). Today's run:
+
+$(cat "$TMP/xcheck.txt")
 
 ## Named configurations (\`-DSKYRAY_CONFIG=vlp16-small|hdl32-full\`)
 
