@@ -318,7 +318,9 @@ No library has a static buffer (.bss): every capacity-sized structure is an obje
 vlp16-small = firmware .data + .bss + heap reserve + stack ($fw_ram bytes, RAM at 0x20000000) + the
 arena ($fw_arena bytes, PSRAM at 0x60000000), which holds the larger of the SPP firmware objects
 (${gnss_arena} bytes) and \`PipelineFirmware\` ($pipe_fw bytes: runner, map, four rings). QEMU's
-mps2-an500 model has 4 MiB at 0x00000000 (code), 4 MiB at 0x20000000 and 16 MiB PSRAM at 0x60000000;
+mps2-an500 model (monitor \`info mtree\`) has RAM \`mps.ssram1\` 4 MiB at 0x00000000 (code),
+\`mps.ssram23\` 4 MiB at 0x20000000 and \`mps.ram\` 16 MiB at 0x60000000 (the "PSRAM" at 0x21000000 is
+an unimplemented I/O stub, the 0x00400000 and 0x20400000 windows are mirrors);
 the arena fits the PSRAM with $(mib $((16777216 - fw_arena))) MiB to spare (static_assert in
 \`firmware_main.cpp\` and the linker's region check fail the build otherwise).
 hdl32-full does not fit this board ($(mib "$x86_total") MiB > the 24 MiB of RAM the model has): its figure is the sum of its
