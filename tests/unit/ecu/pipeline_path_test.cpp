@@ -4,12 +4,16 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <string>
 #include <vector>
 
+#include "core/map/configured_map_storage.hpp"
 #include "hal/app/lidar_aided_engine.hpp"
 #include "hal/app/pipeline_line.hpp"
 #include "hal/app/pose_history.hpp"
 #include "hal/app/pose_record.hpp"
+#include "hal/app/static_sizes.hpp"
+#include "skyray/config.hpp"
 
 namespace skyray::hal {
 namespace {
@@ -129,6 +133,29 @@ TEST(PipelineLine, ClassesLineAndMethodPrefix) {
   ASSERT_GT(format_method_line(ep, out, Method::kCrWls, line, sizeof line), 0u);
   EXPECT_EQ(std::strncmp(line, "cr-wls,1275188583.000,", 22), 0) << line;
   EXPECT_EQ(format_classes_line(ep, out, line, 10), 0u);  // does not fit
+}
+
+// Every capacity comes from the generated configuration header, and the
+// LiDAR-aided static objects of this build's configuration fit its budget
+// (docs/embedded.md: vlp16-small <= 16 MiB, hdl32-full <= 110 MiB).
+TEST(NamedConfiguration, CapacitiesComeFromTheHeaderAndFitTheBudget) {
+  EXPECT_EQ(kMaxObsPerEpoch, config::kMaxObsPerEpoch);
+  EXPECT_EQ(kEngineEphemerisCapacity, config::kEphemerisCapacity);
+  EXPECT_EQ(MapParams().voxel_size_m, config::kVoxelSizeM);
+  EXPECT_EQ(sizeof(FirmwareUartRing), sizeof(ByteRing<config::kUbxRingBytes>));
+  using Map = ConfiguredMapStorage;
+  EXPECT_EQ(sizeof(Map::frames) / sizeof(FrameRecord), config::kWindowFrames);
+  EXPECT_EQ(sizeof(Map::points) / sizeof(PackedPoint), std::size_t{config::kWindowFrames} * config::kPointsPerFrame);
+  EXPECT_EQ(sizeof(Map::slots) / sizeof(VoxelSlot), config::kGridSlots);
+  EXPECT_EQ(sizeof(Map::brick_slots) / sizeof(BrickSlot), config::kBrickSlots);
+  std::size_t total = 0;
+  for (const StaticSize& st : pipeline_static_sizes<config::kRevolutionPoints>())
+    if (st.in_arena) total += st.bytes;
+  const std::string name = config::kName;
+  ASSERT_TRUE(name == "vlp16-small" || name == "hdl32-full") << name;
+  const std::size_t budget_mib = name == "vlp16-small" ? 16 : 110;
+  EXPECT_LE(total, budget_mib * 1024 * 1024) << name << ": " << total << " bytes";
+  EXPECT_GT(total, budget_mib * 1024 * 1024 / 2) << "the configuration no longer sizes the map?";
 }
 
 }  // namespace
