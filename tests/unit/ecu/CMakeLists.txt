@@ -51,5 +51,13 @@ elseif(CMAKE_SYSTEM_PROCESSOR STREQUAL "aarch64")
   set_tests_properties(ecu_cross_pipeline_x86_vs_a64 PROPERTIES TIMEOUT 900 LABELS realdata)
 endif()
 
+# The LiDAR-aided runner is independent of read sizes (and, in the ASan build,
+# runs under the sanitizers); realdata: the simulated drive needs ../shared/data.
+if(NOT CMAKE_CROSSCOMPILING AND TARGET dataset_streams)
+  add_test(NAME ecu_pipeline_replay_chunking
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/tools/pipeline_chunk_check.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(ecu_pipeline_replay_chunking PROPERTIES TIMEOUT 900 LABELS realdata)
+endif()
+
 # Own binary: it replaces the global allocators (tests/common/alloc_counter.hpp).
 skyray_add_gtest(ecu_noalloc_test SOURCES engine_noalloc_test.cpp LIBS skyray_ubx_tools)
