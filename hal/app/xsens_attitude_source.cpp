@@ -17,6 +17,13 @@ Status xsens_utc_to_gpst(const XsensUtcTime& utc, GnssTime* gpst) {
   return Status::kOk;
 }
 
+void XsensAttitudeSource::reset() {
+  framer_.reset();
+  have_anchor_ = false;
+  last_status_ = Status::kOk;
+  stats_ = XsensAttitudeStats{};
+}
+
 std::size_t XsensAttitudeSource::consume(const std::uint8_t* data, std::size_t n, XsensAttitudeSample* sample,
                                          bool* ready) {
   *ready = false;

@@ -52,8 +52,14 @@ Status xsens_utc_to_gpst(const XsensUtcTime& utc, GnssTime* gpst);
 class XsensAttitudeSource {
  public:
   /// Consume up to n bytes; stops right after a complete Xbus frame. *ready
-  /// tells whether *sample was filled. Returns the bytes consumed (0 only for n == 0).
+  /// tells whether *sample was filled. Returns the bytes consumed; 0 is possible
+  /// while frames already buffered (found inside a rejected one) are handed
+  /// out, so call again until the input is used up.
   std::size_t consume(const std::uint8_t* data, std::size_t n, XsensAttitudeSample* sample, bool* ready);
+
+  /// Forget the partial frame, the time anchor and the sample counters (a new
+  /// stream); the framer keeps its own counters, as XbusFramer::reset() does.
+  void reset();
 
   const XsensAttitudeStats& stats() const { return stats_; }
   const XbusCounters& framer_counters() const { return framer_.counters(); }

@@ -1,0 +1,1 @@
+skyray_add_fuzzer(stream_sources SOURCES stream_sources_fuzz.cpp LIBS skyray_hal)
