@@ -51,7 +51,13 @@ bool VelodyneCaptureFrameReader::open(const std::string& path, const std::string
   impl_->port = std::make_unique<PcapReplayPort>(
       PcapReplayConfig{path, hal::kVelodyneDataPort, PcapReplayConfig::Pacing::kFast});
   if (!impl_->port->open()) return fail(err, path, 0, "", "byte offset 0: " + impl_->port->error());
-  if (!fill()) return fail(err, path, 0, "", "no Velodyne revolution in the capture (data packets to UDP port 2368)");
+  if (!fill()) {
+    if (impl_->port->capture_status() != Status::kOk)
+      return fail(err, path, 0, "",
+                  "byte offset " + std::to_string(impl_->port->offset()) + ": not a readable pcap/pcapng capture (" +
+                      to_string(impl_->port->capture_status()) + ")");
+    return fail(err, path, 0, "", "no Velodyne revolution in the capture (data packets to UDP port 2368)");
+  }
   return true;
 }
 

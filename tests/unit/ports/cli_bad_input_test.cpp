@@ -4,6 +4,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -74,6 +75,40 @@ TEST(CliBadInput, ExitTwoWithMessage) {
   fs::remove(empty);
   fs::remove(header_only);
   fs::remove(nan_nav);
+}
+
+// skyray run on raw-stream datasets whose streams are unusable: exit 2 and
+// exactly one stderr line naming the stream file (checked before any LiDAR
+// or map work, so no real drive is needed).
+TEST(CliBadInput, RunRefusesUnusableRawStreamsInOneLine) {
+  const fs::path dir = fs::temp_directory_path() / ("skyray_bad_streams_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "noise.ubx") << std::string(4000, 'x');
+  std::ofstream(dir / "noise.pcap") << std::string(4000, 'y');
+  std::ofstream(dir / "noise.bin") << std::string(4000, 'z');
+  std::ofstream(dir / "poses.tum") << "0 0 0 0 0 0 0 1\n";
+  const std::string good_gnss = "gnss: {obs: '" + skyray::test::bundled_data("rtklib-test-rinex/07590920.05o") +
+                                "', nav: '" + skyray::test::bundled_data("rtklib-test-rinex/07590920.05n") + "'}\n";
+  struct Case {
+    std::string gnss, lidar, att, expect;
+  } cases[] = {
+      {"gnss: {ubx: noise.ubx}\n", "lidar: {pcap: noise.pcap, model: VLP-16}\n", "xsens: noise.bin\n",
+       "noise.ubx: no UBX frame"},
+      {good_gnss, "lidar: {pcap: noise.pcap, model: VLP-16}\n", "xsens: noise.bin\n", "noise.pcap: byte offset 4: not a readable pcap"},
+      {good_gnss, "lidar: {frames: f.csv}\n", "xsens: noise.bin\n", "noise.bin: no Xbus frame"},
+      {"gnss: {ubx: missing.ubx}\n", "", "", "gnss.ubx': file not found"},
+  };
+  for (const Case& c : cases) {
+    std::ofstream(dir / "frames.csv") << "t,file\n";
+    std::ofstream(dir / "f.csv") << "t,file\n";
+    std::ofstream(dir / "dataset.yaml") << "format: skyray-dataset/1\n" << c.gnss << c.lidar << c.att
+                                        << "odometry: poses.tum\n";
+    const RunResult r = run_cli("run '" + dir.string() + "' --out '" + (dir / "run").string() + "'");
+    EXPECT_EQ(r.status, 2) << c.expect << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace
