@@ -28,6 +28,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -48,6 +49,15 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string g_root;  // the simulated drive and every run, under /tmp
+
+// SKYRAY_STREAMS_E2E_DURATION_S=60 reruns the comparison on a longer drive and
+// prints its figures (docs/hal-io.md); the asserted tolerances are those of
+// the default 15 s drive, so other durations only print.
+double drive_duration_s() {
+  const char* e = std::getenv("SKYRAY_STREAMS_E2E_DURATION_S");
+  return e != nullptr && e[0] != '\0' ? std::atof(e) : 15.0;
+}
+bool standard_drive() { return drive_duration_s() == 15.0; }
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -211,15 +221,17 @@ class StreamsE2e : public ::testing::Test {
     sim::SimOptions so;
     so.preset = "medium";
     so.seed = 1;
-    so.duration_s = 15.0;
+    so.duration_s = drive_duration_s();
     so.pcap = so.ubx = so.xsens = true;
     so.out_dir = g_root + "/data";
     so.shared_data_dir = test::shared_data_dir();
     sim::SimSummary ss;
     std::string err;
     ASSERT_TRUE(sim::run_sim(so, &ss, &err)) << err;
-    ASSERT_EQ(ss.gnss_epochs, 16);
-    ASSERT_EQ(ss.xsens_frames, 1501);
+    if (standard_drive()) {
+      ASSERT_EQ(ss.gnss_epochs, 16);
+      ASSERT_EQ(ss.xsens_frames, 1501);
+    }
     spit(g_root + "/obs_cn0_rounded.rnx", round_cn0(slurp(g_root + "/data/gnss/obs.rnx")));
   }
   static void TearDownTestSuite() { fs::remove_all(g_root); }
@@ -253,8 +265,10 @@ class StreamsE2e : public ::testing::Test {
       const std::string ds = make_dataset("files-cn0", rinex_gnss(g_root + "/obs_cn0_rounded.rnx"), pcd_lidar(),
                                           csv_attitude());
       const ports::RunSummary rs = run(ds, "files-cn0");
-      EXPECT_EQ(rs.epochs, 16);
-      EXPECT_EQ(rs.frames_inserted, 150);
+      if (standard_drive()) {
+        EXPECT_EQ(rs.epochs, 16);
+        EXPECT_EQ(rs.frames_inserted, 150);
+      }
       ref = g_root + "/run-files-cn0";
     }
     return ref;
@@ -265,7 +279,9 @@ TEST_F(StreamsE2e, UbxAndXsensGiveTheDecodedFilesRunExactly) {
   const std::string ds =
       make_dataset("ubx-xsens", ubx_gnss(d("gnss/raw.ubx")), pcd_lidar(), xsens_attitude(d("ahrs/mt.bin")));
   const ports::RunSummary rs = run(ds, "ubx-xsens");
-  EXPECT_EQ(rs.epochs, 16);
+  if (standard_drive()) {
+    EXPECT_EQ(rs.epochs, 16);
+  }
   EXPECT_EQ(rs.extrapolation_warnings, 0);
   EXPECT_TRUE(rs.input_warnings.empty());
   const Comparison c = compare(reference(), g_root + "/run-ubx-xsens");
@@ -281,6 +297,15 @@ TEST_F(StreamsE2e, UbxAndXsensGiveTheDecodedFilesRunExactly) {
 TEST_F(StreamsE2e, TheSimulatorsStreamsDatasetMatchesWithinLidarQuantisation) {
   // streams/dataset.yaml as the simulator wrote it: ubx + pcap + xsens.
   const ports::RunSummary rs = run(d("streams"), "streams");
+  std::printf("streams run: %d epochs, %d frames, %.1f s\n", rs.epochs, rs.frames_inserted, rs.seconds);
+  if (!standard_drive()) {
+    const Comparison c = compare(reference(), g_root + "/run-streams");
+    std::printf("streams vs files: classes %ld/%ld, %d/%d epochs with all classes equal, worst wls %.4f m, "
+                "worst on agreeing epochs %.4f m (cr-wls %.4f m)\n",
+                c.same_class, c.sats, c.agreeing_epochs, c.epochs, c.worst_wls_m, c.worst_agreeing_m,
+                c.worst_agreeing_crwls_m);
+    return;
+  }
   EXPECT_EQ(rs.epochs, 16);
   EXPECT_EQ(rs.frames_inserted, 150);
   EXPECT_EQ(rs.extrapolation_warnings, 0);
@@ -298,6 +323,7 @@ TEST_F(StreamsE2e, TheSimulatorsStreamsDatasetMatchesWithinLidarQuantisation) {
 }
 
 TEST_F(StreamsE2e, DamagedUbxLogsAreFlaggedOrRefusedNeverACrash) {
+  if (!standard_drive()) GTEST_SKIP() << "damage cases are sized for the 15 s drive";
   const std::string ubx = d("gnss/raw.ubx");
   const std::string lidar = pcd_lidar(), att = csv_attitude();
   // A flipped byte in the middle: one frame fails its checksum, the run goes on.
@@ -331,6 +357,7 @@ TEST_F(StreamsE2e, DamagedUbxLogsAreFlaggedOrRefusedNeverACrash) {
 }
 
 TEST_F(StreamsE2e, DamagedCapturesAreFlaggedOrRefusedNeverACrash) {
+  if (!standard_drive()) GTEST_SKIP() << "damage cases are sized for the 15 s drive";
   const std::string pcap = d("lidar/drive.pcap");
   const std::string gnss = rinex_gnss(d("gnss/obs.rnx")), att = csv_attitude();
   // Cut inside a record at 40 %: the frames before it, and a warning naming the offset.
@@ -358,6 +385,7 @@ TEST_F(StreamsE2e, DamagedCapturesAreFlaggedOrRefusedNeverACrash) {
 }
 
 TEST_F(StreamsE2e, DamagedXsensStreamsAreFlaggedOrRefusedNeverACrash) {
+  if (!standard_drive()) GTEST_SKIP() << "damage cases are sized for the 15 s drive";
   const std::string mt = d("ahrs/mt.bin");
   const std::string gnss = rinex_gnss(d("gnss/obs.rnx")), lidar = pcd_lidar();
   const std::string flipped = damaged(mt, "flip.bin", [](std::string* b) { (*b)[b->size() / 3] ^= 0x01; });
