@@ -39,6 +39,8 @@ SimOptions small(const fs::path& out, std::uint64_t seed, int threads) {
   o.out_dir = out.string();
   o.lidar_model = "VLP-16";
   o.gnss = false;
+  o.pcap = true;   // packets are handed over in frame order whatever the thread count
+  o.xsens = true;  // ahrs/mt.bin and streams/dataset.yaml
   o.threads = threads;
   return o;
 }
@@ -62,6 +64,8 @@ TEST(Determinism, SameSeedSameBytesDifferentSeedDifferentCity) {
   EXPECT_NE(a.at("sim/objects.csv"), c.at("sim/objects.csv"));
   EXPECT_NE(a.at("lidar/frames/000003.pcd"), c.at("lidar/frames/000003.pcd"));
   EXPECT_NE(a.at("truth/truth.csv"), c.at("truth/truth.csv"));
+  EXPECT_NE(a.at("ahrs/mt.bin"), c.at("ahrs/mt.bin"));
+  EXPECT_TRUE(a.count("lidar/drive.pcap") && a.count("streams/dataset.yaml"));
   fs::remove_all(base);
 }
 

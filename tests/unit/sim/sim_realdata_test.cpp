@@ -165,14 +165,24 @@ TEST(SimRealData, DatasetLoadsWithProjectReaders) {
   SimOptions o = gnss_only("medium", 10.0, true, out);
   o.lidar = true;
   o.pcap = true;
+  o.ubx = true;
+  o.xsens = true;
   o.lidar_model = "VLP-16";
   SimSummary s;
   std::string err;
   ASSERT_TRUE(run_sim(o, &s, &err)) << err;
   ports::DatasetConfig cfg;
   ports::ParseError perr;
+  // streams/dataset.yaml: the raw streams in place of obs/nav, frames, attitude.
+  ASSERT_TRUE(ports::load_dataset_config((out / "streams").string(), true, &cfg, &perr)) << perr.to_string();
+  EXPECT_TRUE(cfg.warnings.empty());
+  EXPECT_TRUE(cfg.gnss_obs.empty() && cfg.lidar_frames.empty() && cfg.attitude.empty());
+  EXPECT_EQ(cfg.lidar_model, "VLP-16");
+  for (const std::string& f : {cfg.gnss_ubx, cfg.lidar_pcap, cfg.xsens, cfg.odometry, cfg.truth})
+    EXPECT_TRUE(fs::exists(f)) << f;
   ASSERT_TRUE(ports::load_dataset_config(out.string(), true, &cfg, &perr)) << perr.to_string();
   EXPECT_TRUE(cfg.warnings.empty());
+  EXPECT_TRUE(cfg.gnss_ubx.empty() && cfg.lidar_pcap.empty() && cfg.xsens.empty());
   for (const std::string& f : {cfg.gnss_obs, cfg.lidar_frames, cfg.attitude, cfg.odometry, cfg.truth, cfg.nlos_truth})
     EXPECT_TRUE(fs::exists(f)) << f;
   EXPECT_EQ(cfg.gnss_nav.size(), 6u);
