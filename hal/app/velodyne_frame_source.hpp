@@ -14,7 +14,13 @@
 //
 // Frames. A frame is one revolution cut where the azimuth wraps past
 // cut_azimuth_rad (VelodyneRevolutionAssembler); its time is the time of its
-// first firing, the dataset convention of frames.csv. Points stay in the
+// first firing, the dataset convention of frames.csv.
+//
+// Gaps. Packets lost on the wire or in the capture would otherwise let one
+// "revolution" hold points from before and after the gap, all placed with one
+// pose. So when a packet's time is more than max_gap_s after (or before) the
+// previous packet's, the revolution in progress is dropped (counted in gaps)
+// and the packet starts a new one; revolutions completed before stay. Points stay in the
 // sensor frame L as the decoder gives them (ros-velodyne axes: x forward at
 // azimuth 0, y left, z up), which is the frame L of the PCD files.
 #pragma once
@@ -40,12 +46,18 @@ struct VelodyneFrameSourceStats {
   std::uint32_t no_clock = 0;      ///< refused: no receive clock to place the hour
   std::uint32_t frames = 0;        ///< frames completed
   std::uint32_t truncated_points = 0;  ///< points beyond Capacity (over all frames)
+  std::uint32_t gaps = 0;          ///< time gaps that dropped the revolution in progress
 };
+
+/// Default gap limit: 20 ms, 1/5 of a turn at 10 Hz, far above the packet
+/// spacing (HDL-32E 0.55 ms, VLP-16 1.33 ms; 2x in dual-return mode).
+inline constexpr double kVelodyneDefaultMaxGap_s = 0.02;
 
 template <std::size_t Capacity>
 class VelodyneFrameSource {
  public:
-  explicit VelodyneFrameSource(float cut_azimuth_rad = 0.0f) : assembler_(cut_azimuth_rad) {}
+  explicit VelodyneFrameSource(float cut_azimuth_rad = 0.0f, double max_gap_s = kVelodyneDefaultMaxGap_s)
+      : assembler_(cut_azimuth_rad), max_gap_s_(max_gap_s) {}
   VelodyneFrameSource(const VelodyneFrameSource&) = delete;
   VelodyneFrameSource& operator=(const VelodyneFrameSource&) = delete;
 
@@ -71,8 +83,16 @@ class VelodyneFrameSource {
       return s;
     }
     ++stats_.packets;
-    const GnssTime t = velodyne_packet_gpst(packet_.timestamp_us_of_hour, clock_unix_ns);
-    *frame_ready = assembler_.add(packet_, t.to_seconds());
+    const double t_s = velodyne_packet_gpst(packet_.timestamp_us_of_hour, clock_unix_ns).to_seconds();
+    if (have_last_ && (t_s - last_t_s_ > max_gap_s_ || last_t_s_ - t_s > max_gap_s_)) {
+      // The caller has read the last completed frame already, so a reset
+      // only forgets the revolution in progress.
+      assembler_.reset();
+      ++stats_.gaps;
+    }
+    have_last_ = true;
+    last_t_s_ = t_s;
+    *frame_ready = assembler_.add(packet_, t_s);
     if (*frame_ready) count_frame();
     return Status::kOk;
   }
@@ -105,6 +125,9 @@ class VelodyneFrameSource {
   VelodyneDataDecoder decoder_;
   VelodyneDataPacket packet_;
   VelodyneRevolutionAssembler<Capacity> assembler_;
+  double max_gap_s_;
+  bool have_last_ = false;
+  double last_t_s_ = 0.0;
   VelodyneFrameSourceStats stats_;
 };
 

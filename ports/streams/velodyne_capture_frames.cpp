@@ -93,6 +93,10 @@ bool VelodyneCaptureFrameReader::fill() {
       warnings_.push_back(s.path + ": byte offset " + std::to_string(s.first_bad_offset) + ": " +
                           std::to_string(st.bad_packets + st.no_clock) + " Velodyne data packet(s) dropped (first: " +
                           to_string(s.first_bad_status) + ")");
+    if (st.gaps > 0)
+      warnings_.push_back(s.path + ": " + std::to_string(st.gaps) +
+                          " time gap(s) of more than 20 ms between data packets; the revolution in progress at each "
+                          "was dropped");
     if (st.truncated_points > 0)
       warnings_.push_back(s.path + ": " + std::to_string(st.truncated_points) + " points beyond " +
                           std::to_string(kCaptureFramePoints) + " per revolution dropped");

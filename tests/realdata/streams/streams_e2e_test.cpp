@@ -377,6 +377,17 @@ TEST_F(StreamsE2e, DamagedCapturesAreFlaggedOrRefusedNeverACrash) {
   EXPECT_EQ(rs.frames_inserted, 150);
   ASSERT_EQ(rs.input_warnings.size(), 1u);
   EXPECT_NE(rs.input_warnings[0].find("1 Velodyne data packet(s) dropped"), std::string::npos) << rs.input_warnings[0];
+  // 100 records (55 ms of packets) lost from the middle: the revolution they
+  // fall in is dropped, not smeared over the gap, and the gap is reported.
+  const std::string gap = damaged(pcap, "gap.pcap", [](std::string* b) {
+    const std::size_t rec = 16 + 42 + 1206;
+    b->erase(24 + 5000 * rec, 100 * rec);
+  });
+  rs = run(make_dataset("pcap-gap", gnss, pcap_lidar(gap), att), "pcap-gap");
+  EXPECT_GE(rs.frames_inserted, 148);
+  EXPECT_LE(rs.frames_inserted, 149);
+  ASSERT_EQ(rs.input_warnings.size(), 1u);
+  EXPECT_NE(rs.input_warnings[0].find("1 time gap(s)"), std::string::npos) << rs.input_warnings[0];
   // Not a capture.
   const std::string noise = damaged(pcap, "noise.pcap", [](std::string* b) { b->assign(5000, '\x42'); });
   std::string err;

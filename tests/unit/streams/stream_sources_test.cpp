@@ -193,5 +193,61 @@ TEST(VelodyneFrameSource, RefusesPacketsWithoutAClockOrWithABadFlag) {
   EXPECT_FALSE(src.flush());
 }
 
+/// An HDL-32E strongest-return packet: 12 blocks of one firing sequence each
+/// (46.08 us, 0.1659 deg apart at 10 Hz), every laser at 10 m.
+Bytes hdl32e_packet(int index, std::uint32_t us_of_hour) {
+  Bytes p(hal::kVelodyneDataPacketBytes, 0);
+  for (int b = 0; b < 12; ++b) {
+    const int seq = index * 12 + b;
+    const auto az = static_cast<std::uint16_t>(std::lround(seq * 16.5888) % 36000);
+    std::uint8_t* blk = &p[static_cast<std::size_t>(b) * 100];
+    blk[0] = 0xFF;
+    blk[1] = 0xEE;
+    blk[2] = static_cast<std::uint8_t>(az & 0xFF);
+    blk[3] = static_cast<std::uint8_t>(az >> 8);
+    for (int l = 0; l < 32; ++l) {
+      blk[4 + 3 * l] = 0x88;  // 5000 x 2 mm = 10 m
+      blk[5 + 3 * l] = 0x13;
+      blk[6 + 3 * l] = 1;
+    }
+  }
+  for (int i = 0; i < 4; ++i) p[1200 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(us_of_hour >> (8 * i));
+  p[1204] = 0x37;
+  p[1205] = 0x21;
+  return p;
+}
+
+TEST(VelodyneFrameSource, AGapDropsTheRevolutionInProgress) {
+  constexpr std::int64_t kClock_ns = 1591153200LL * 1000000000LL + 5000000000LL;  // 03:00:05 UTC
+  static hal::VelodyneFrameSource<80000> src;
+  ASSERT_EQ(src.init(hal::VelodyneModel::kHdl32e, hal::default_hdl32e_calibration(), {}), Status::kOk);
+  // 181 packets make one turn. Turn 1 is whole; turn 2 loses its packets
+  // 250..299 (27.6 ms); turn 3 is whole again.
+  std::vector<std::size_t> sizes;
+  std::vector<double> times;
+  for (int k = 0; k < 3 * 181 + 5; ++k) {
+    if (k >= 250 && k < 300) continue;
+    const Bytes p = hdl32e_packet(k, 5000000u + static_cast<std::uint32_t>(k) * 553u);
+    bool ready = false;
+    ASSERT_EQ(src.add_packet(p.data(), p.size(), kClock_ns, &ready), Status::kOk);
+    if (ready) {
+      sizes.push_back(src.frame_size());
+      times.push_back(src.frame_time_gpst_s());
+    }
+  }
+  EXPECT_EQ(src.stats().gaps, 1u);
+  EXPECT_EQ(src.stats().truncated_points, 0u);
+  // Turn 1 (full), the part of turn 2 after the gap, turn 3 (full); the part
+  // of turn 2 before the gap (packets 181..249) is in none of them.
+  ASSERT_EQ(sizes.size(), 3u);
+  EXPECT_NEAR(static_cast<double>(sizes[0]), 2170 * 32, 2 * 12 * 32);
+  EXPECT_NEAR(static_cast<double>(sizes[1]), (362 - 300) * 12 * 32, 2 * 12 * 32);
+  EXPECT_NEAR(static_cast<double>(sizes[2]), 2170 * 32, 2 * 12 * 32);
+  // Times: GPST = UTC + 18 s; the frame after the gap starts at packet 300.
+  const double t0 = utc_to_gpst(from_calendar(2020, 6, 3, 3, 0, 5.0)).to_seconds();
+  EXPECT_NEAR(times[0] - t0, 0.0, 1e-4);
+  EXPECT_NEAR(times[1] - t0, 300 * 553e-6, 1e-4);
+}
+
 }  // namespace
 }  // namespace skyray
