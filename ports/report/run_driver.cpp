@@ -12,7 +12,6 @@
 #include "ports/io/nmea_output.hpp"
 #include "ports/io/solution_writer.hpp"
 #include "ports/io/track_readers.hpp"
-#include "ports/lidar_io/point_file_reader.hpp"
 #include "ports/lidar_io/sensor_track_readers.hpp"
 #include "ports/report/run_inputs.hpp"
 #include "ports/report/run_outputs.hpp"
