@@ -1,6 +1,7 @@
 #include "ports/streams/velodyne_capture_frames.hpp"
 
 #include "hal/app/velodyne_frame_source.hpp"
+#include "hal/velodyne/model_detector.hpp"
 #include "ports/posix/pcap_replay_port.hpp"
 
 namespace skyray::ports {
@@ -18,6 +19,12 @@ struct VelodyneCaptureFrameReader::Impl {
   std::uint32_t wrong_size = 0;
   std::uint64_t first_bad_offset = 0;
   Status first_bad_status = Status::kOk;
+  // The packet timing tells the models apart; a yaml model that disagrees
+  // would build every point with the wrong laser table.
+  hal::VelodyneModel configured = hal::VelodyneModel::kUnknown;
+  hal::VelodyneModelDetector detector;
+  bool model_mismatch = false;
+  std::uint64_t mismatch_offset = 0;
 
   void take_frame() {
     pending.resize(source->frame_size());
@@ -43,6 +50,7 @@ bool VelodyneCaptureFrameReader::open(const std::string& path, const std::string
   else return fail(err, path, 0, "lidar.model", "expected HDL-32E or VLP-16, got '" + model + "'");
   impl_ = std::make_unique<Impl>();
   impl_->path = path;
+  impl_->configured = m;
   impl_->source = std::make_unique<hal::VelodyneFrameSource<kCaptureFramePoints>>();
   const hal::LaserCalibration cal =
       m == hal::VelodyneModel::kVlp16 ? hal::default_vlp16_calibration() : hal::default_hdl32e_calibration();
@@ -51,7 +59,12 @@ bool VelodyneCaptureFrameReader::open(const std::string& path, const std::string
   impl_->port = std::make_unique<PcapReplayPort>(
       PcapReplayConfig{path, hal::kVelodyneDataPort, PcapReplayConfig::Pacing::kFast});
   if (!impl_->port->open()) return fail(err, path, 0, "", "byte offset 0: " + impl_->port->error());
-  if (!fill()) {
+  const bool have_frame = fill();
+  if (impl_->model_mismatch)
+    return fail(err, path, 0, "lidar.model",
+                "byte offset " + std::to_string(impl_->mismatch_offset) + ": the packet timing is " +
+                    (model == "VLP-16" ? "an HDL-32E's" : "a VLP-16's") + ", not the " + model + "'s dataset.yaml names");
+  if (!have_frame) {
     if (impl_->port->capture_status() != Status::kOk)
       return fail(err, path, 0, "",
                   "byte offset " + std::to_string(impl_->port->offset()) + ": not a readable pcap/pcapng capture (" +
@@ -77,6 +90,13 @@ bool VelodyneCaptureFrameReader::fill() {
     if (c.size != hal::kVelodyneDataPacketBytes) {
       ++s.wrong_size;
       continue;
+    }
+    if (s.detector.model() == hal::VelodyneModel::kUnknown &&
+        s.detector.feed(s.buf.data(), c.size) != hal::VelodyneModel::kUnknown && s.detector.model() != s.configured) {
+      s.model_mismatch = true;
+      s.mismatch_offset = s.port->offset();
+      s.ended = true;
+      break;
     }
     bool ready = false;
     const Status st = s.source->add_packet(s.buf.data(), c.size, c.source_time_ns, &ready);

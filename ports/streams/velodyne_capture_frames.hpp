@@ -6,7 +6,9 @@
 // Damage: data packets the decoder rejects are dropped and counted; a broken
 // capture structure (truncated or corrupted record) ends the stream there
 // and is reported in warnings() - the frames before it are kept. Fatal:
-// the file cannot be opened, is not a pcap/pcapng, or yields no frame.
+// the file cannot be opened, is not a pcap/pcapng, yields no frame, or its
+// packet timing (hal::VelodyneModelDetector) says the other sensor model than
+// lidar.model.
 #pragma once
 #include <cstdint>
 #include <memory>

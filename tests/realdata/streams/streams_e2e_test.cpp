@@ -388,6 +388,14 @@ TEST_F(StreamsE2e, DamagedCapturesAreFlaggedOrRefusedNeverACrash) {
   EXPECT_LE(rs.frames_inserted, 149);
   ASSERT_EQ(rs.input_warnings.size(), 1u);
   EXPECT_NE(rs.input_warnings[0].find("1 time gap(s)"), std::string::npos) << rs.input_warnings[0];
+  // The wrong model in dataset.yaml: the packet timing says HDL-32E.
+  {
+    std::string err;
+    run(make_dataset("pcap-model", gnss, "lidar:\n  pcap: " + pcap + "\n  model: VLP-16\n", att), "pcap-model", false,
+        &err);
+    EXPECT_NE(err.find("packet timing is an HDL-32E's"), std::string::npos) << err;
+    EXPECT_NE(err.find("lidar.model"), std::string::npos) << err;
+  }
   // Not a capture.
   const std::string noise = damaged(pcap, "noise.pcap", [](std::string* b) { b->assign(5000, '\x42'); });
   std::string err;
