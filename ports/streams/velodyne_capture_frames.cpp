@@ -62,8 +62,8 @@ bool VelodyneCaptureFrameReader::open(const std::string& path, const std::string
   const bool have_frame = fill();
   if (impl_->model_mismatch)
     return fail(err, path, 0, "lidar.model",
-                "byte offset " + std::to_string(impl_->mismatch_offset) + ": the packet timing is " +
-                    (model == "VLP-16" ? "an HDL-32E's" : "a VLP-16's") + ", not the " + model + "'s dataset.yaml names");
+                "byte offset " + std::to_string(impl_->mismatch_offset) + ": dataset.yaml says " + model +
+                    ", but the packet timing is " + (model == "VLP-16" ? "an HDL-32E's" : "a VLP-16's"));
   if (!have_frame) {
     if (impl_->port->capture_status() != Status::kOk)
       return fail(err, path, 0, "",
