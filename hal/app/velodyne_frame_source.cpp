@@ -21,4 +21,11 @@ GnssTime velodyne_packet_gpst(std::uint32_t us_of_hour, std::int64_t clock_unix_
   return utc_to_gpst(utc);
 }
 
+GnssTime unix_utc_ns_to_gpst(std::int64_t unix_ns) {
+  GnssTime utc;
+  utc.sec = unix_ns / 1000000000 - kUnixToGpsEpoch_s;
+  utc.frac = static_cast<double>(unix_ns % 1000000000) * 1e-9;
+  return utc_to_gpst(utc);
+}
+
 }  // namespace skyray::hal

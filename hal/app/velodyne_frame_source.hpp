@@ -11,6 +11,14 @@
 // 30 min away (the rule of vdecoder's resolveHourAmbiguity). UTC -> GPST adds
 // the leap seconds of core's table. Without a receive clock (0) a packet
 // cannot be placed and is refused (kNotFound, counted in no_clock).
+// A sensor without PPS/NMEA synchronisation counts from its power-up instead
+// (the TIER IV VLP-16 capture: 140 s into "its" hour, 1671 s into the UTC
+// hour), which the hour rule would place up to 30 min off. So the first
+// packet decides: if its placed time is within max_clock_offset_s (1 s) of the
+// receive clock, the sensor is on UTC and every packet is placed as above;
+// otherwise every packet is put at the first packet's receive time + the
+// sensor's own elapsed microseconds (stats().receive_clock), which keeps the
+// sensor's exact spacing but adds the receive path's latency (ms).
 //
 // Frames. A frame is one revolution cut where the azimuth wraps past
 // cut_azimuth_rad (VelodyneRevolutionAssembler); its time is the time of its
@@ -47,7 +55,15 @@ struct VelodyneFrameSourceStats {
   std::uint32_t frames = 0;        ///< frames completed
   std::uint32_t truncated_points = 0;  ///< points beyond Capacity (over all frames)
   std::uint32_t gaps = 0;          ///< time gaps that dropped the revolution in progress
+  bool receive_clock = false;      ///< the sensor clock is not UTC: packets placed on the receive clock
+  double sensor_clock_offset_s = 0.0;  ///< first packet: sensor time (hour-placed) - receive time
 };
+
+/// GPST of a receive clock in UTC ns since 1970-01-01.
+GnssTime unix_utc_ns_to_gpst(std::int64_t unix_ns);
+
+/// Largest sensor-vs-receive clock difference taken as "the sensor is on UTC".
+inline constexpr double kVelodyneMaxClockOffset_s = 1.0;
 
 /// Default gap limit: 20 ms, 1/5 of a turn at 10 Hz, far above the packet
 /// spacing (HDL-32E 0.55 ms, VLP-16 1.33 ms; 2x in dual-return mode).
@@ -83,7 +99,7 @@ class VelodyneFrameSource {
       return s;
     }
     ++stats_.packets;
-    const double t_s = velodyne_packet_gpst(packet_.timestamp_us_of_hour, clock_unix_ns).to_seconds();
+    const double t_s = packet_time_s(packet_.timestamp_us_of_hour, clock_unix_ns);
     if (have_last_ && (t_s - last_t_s_ > max_gap_s_ || last_t_s_ - t_s > max_gap_s_)) {
       // The caller has read the last completed frame already, so a reset
       // only forgets the revolution in progress.
@@ -117,6 +133,24 @@ class VelodyneFrameSource {
   const VelodyneFrameSourceStats& stats() const { return stats_; }
 
  private:
+  double packet_time_s(std::uint32_t us_of_hour, std::int64_t clock_unix_ns) {
+    const GnssTime placed = velodyne_packet_gpst(us_of_hour, clock_unix_ns);
+    if (!clock_decided_) {
+      clock_decided_ = true;
+      const GnssTime received = unix_utc_ns_to_gpst(clock_unix_ns);
+      stats_.sensor_clock_offset_s = diff_s(placed, received);
+      stats_.receive_clock = !(stats_.sensor_clock_offset_s <= kVelodyneMaxClockOffset_s &&
+                               stats_.sensor_clock_offset_s >= -kVelodyneMaxClockOffset_s);
+      anchor_gpst_ = received;
+      anchor_us_ = us_of_hour;
+    }
+    if (!stats_.receive_clock) return placed.to_seconds();
+    // Sensor microseconds since the anchor packet, across the top of its hour.
+    constexpr std::uint64_t kUsPerHour = 3600000000ull;
+    const std::uint64_t elapsed_us = (static_cast<std::uint64_t>(us_of_hour) + kUsPerHour - anchor_us_ % kUsPerHour) % kUsPerHour;
+    return add_s(anchor_gpst_, static_cast<double>(elapsed_us) * 1e-6).to_seconds();
+  }
+
   void count_frame() {
     ++stats_.frames;
     stats_.truncated_points += assembler_.frame_info().truncated;
@@ -126,6 +160,9 @@ class VelodyneFrameSource {
   VelodyneDataPacket packet_;
   VelodyneRevolutionAssembler<Capacity> assembler_;
   double max_gap_s_;
+  bool clock_decided_ = false;
+  GnssTime anchor_gpst_;
+  std::uint32_t anchor_us_ = 0;
   bool have_last_ = false;
   double last_t_s_ = 0.0;
   VelodyneFrameSourceStats stats_;

@@ -113,6 +113,10 @@ bool VelodyneCaptureFrameReader::fill() {
       warnings_.push_back(s.path + ": byte offset " + std::to_string(s.first_bad_offset) + ": " +
                           std::to_string(st.bad_packets + st.no_clock) + " Velodyne data packet(s) dropped (first: " +
                           to_string(s.first_bad_status) + ")");
+    if (st.receive_clock)
+      warnings_.push_back(s.path + ": the sensor clock is " + std::to_string(st.sensor_clock_offset_s) +
+                          " s from the capture clock (not synchronised to UTC): frames are placed on the capture "
+                          "clock (first packet's stamp + sensor time since)");
     if (st.gaps > 0)
       warnings_.push_back(s.path + ": " + std::to_string(st.gaps) +
                           " time gap(s) of more than 20 ms between data packets; the revolution in progress at each "

@@ -41,6 +41,7 @@
 #include "ports/rinex/rinex_obs_reader.hpp"
 #include "ports/sim/sim_runner.hpp"
 #include "ports/streams/ubx_log_reader.hpp"
+#include "ports/streams/velodyne_capture_frames.hpp"
 #include "tests/common/test_data.hpp"
 
 namespace skyray {
@@ -480,6 +481,51 @@ TEST(StreamsRealUbx, FixtureEpochsEqualConvbinsRinex) {
   EXPECT_FALSE(ubx.next(b.get()));
   EXPECT_GT(compared, 14 * 15);
   std::printf("real RAWX fixture: %d epochs, %d pseudoranges equal to convbin's RINEX\n", epochs, compared);
+}
+
+// Real Velodyne captures through the LiDAR stream reader.
+// * TIER IV's VLP-16 (dual return, 603 packets): its sensor clock is not UTC
+//   (140 s into its hour vs 1671 s of the capture's), so the frames go on the
+//   capture clock; frame 3 holds the 14 881 points `skyray decode` gives, and
+//   nebula's stamp of that scan (1673400472.138016708 UTC, the scan's end) is
+//   where our next frame starts.
+// * The HDL-32E cut (VeloView sample, PPS-synchronised): its own time is UTC
+//   (no warning); the first frame starts 1.07 s after the time its $GPRMC
+//   names (21:46:16 UTC; the sentence lags the packets), i.e. the right hour
+//   and second, with 2012's 16 leap seconds.
+TEST(StreamsRealVelodyne, CaptureClocksAndFrames) {
+  ports::ParseError err;
+  {
+    ports::VelodyneCaptureFrameReader r;
+    ASSERT_TRUE(r.open(test::shared_data("velodyne-vlp16-decoded-reference/vlp16_from_db3.pcap"), "VLP-16", &err))
+        << err.to_string();
+    std::vector<double> t;
+    std::vector<std::size_t> n;
+    double ts;
+    std::vector<LidarPoint> pts;
+    while (r.next(&ts, &pts)) {
+      t.push_back(ts);
+      n.push_back(pts.size());
+    }
+    ASSERT_EQ(t.size(), 5u);  // 4 revolutions + the 40-point start of a fifth
+    EXPECT_EQ(n[3], 14881u);
+    const double nebula_gpst = utc_to_gpst(GnssTime{1673400472 - 315964800, 0.138016708}).to_seconds();
+    EXPECT_NEAR(t[4] - nebula_gpst, 0.0, 0.001);
+    EXPECT_NEAR(t[3] - t[2], 0.1, 0.001);
+    ASSERT_EQ(r.warnings().size(), 1u);
+    EXPECT_NE(r.warnings()[0].find("not synchronised"), std::string::npos);
+  }
+  {
+    ports::VelodyneCaptureFrameReader r;
+    ASSERT_TRUE(r.open(test::shared_data("velodyne-pcap-small/hdl32e_lidarutils.pcap"), "HDL-32E", &err))
+        << err.to_string();
+    double ts;
+    std::vector<LidarPoint> pts;
+    ASSERT_TRUE(r.next(&ts, &pts));
+    const double rmc_gpst = utc_to_gpst(from_calendar(2012, 12, 11, 21, 46, 16.0)).to_seconds();
+    EXPECT_NEAR(ts - rmc_gpst, 0.0, 2.0) << std::fixed << ts << " vs " << rmc_gpst;  // measured: +1.07 s
+    EXPECT_TRUE(r.warnings().empty());
+  }
 }
 
 }  // namespace

@@ -249,5 +249,47 @@ TEST(VelodyneFrameSource, AGapDropsTheRevolutionInProgress) {
   EXPECT_NEAR(times[1] - t0, 300 * 553e-6, 1e-4);
 }
 
+TEST(VelodyneFrameSource, AnUnsynchronisedSensorClockIsReplacedByTheReceiveClock) {
+  // The sensor says 140 s into its hour while the receive clock is 1671 s into
+  // the UTC hour (the TIER IV capture): placing by the hour would be 25 min off.
+  constexpr std::int64_t kHour_unix_s = 1673398800;  // 2023-01-11 01:00:00 UTC
+  static hal::VelodyneFrameSource<80000> src;
+  ASSERT_EQ(src.init(hal::VelodyneModel::kHdl32e, hal::default_hdl32e_calibration(), {}), Status::kOk);
+  std::vector<double> times;
+  for (int k = 0; k < 2 * 181 + 5; ++k) {
+    // The receive clock jitters (+-0.3 ms); the sensor's spacing is exact.
+    const std::int64_t clock_ns = (kHour_unix_s + 1671) * 1000000000LL + k * 553000LL + (k % 3) * 300000LL;
+    const Bytes p = hdl32e_packet(k, 140000000u + static_cast<std::uint32_t>(k) * 553u);
+    bool ready = false;
+    ASSERT_EQ(src.add_packet(p.data(), p.size(), clock_ns, &ready), Status::kOk);
+    if (ready) times.push_back(src.frame_time_gpst_s());
+  }
+  EXPECT_TRUE(src.stats().receive_clock);
+  EXPECT_NEAR(src.stats().sensor_clock_offset_s, 140.0 - 1671.0, 1e-6);
+  ASSERT_EQ(times.size(), 2u);
+  const double first_gpst = utc_to_gpst(from_calendar(2023, 1, 11, 1, 27, 51.0)).to_seconds();
+  EXPECT_NEAR(times[0] - first_gpst, 0.0, 1e-5);  // the first packet's receive time
+  EXPECT_NEAR(times[1] - times[0], 181 * 553e-6, 553e-6);  // one turn by the sensor's clock
+}
+
+TEST(VelodyneFrameSource, ASynchronisedSensorKeepsItsOwnTime) {
+  // Sensor on UTC, receive clock 40 ms late (network + capture latency).
+  constexpr std::int64_t kHour_unix_s = 1673398800;
+  static hal::VelodyneFrameSource<80000> src;
+  ASSERT_EQ(src.init(hal::VelodyneModel::kHdl32e, hal::default_hdl32e_calibration(), {}), Status::kOk);
+  std::vector<double> times;
+  for (int k = 0; k < 181 + 5; ++k) {
+    const std::int64_t clock_ns = (kHour_unix_s + 1671) * 1000000000LL + 40000000LL + k * 553000LL;
+    const Bytes p = hdl32e_packet(k, 1671000000u + static_cast<std::uint32_t>(k) * 553u);
+    bool ready = false;
+    ASSERT_EQ(src.add_packet(p.data(), p.size(), clock_ns, &ready), Status::kOk);
+    if (ready) times.push_back(src.frame_time_gpst_s());
+  }
+  EXPECT_FALSE(src.stats().receive_clock);
+  EXPECT_NEAR(src.stats().sensor_clock_offset_s, -0.040, 1e-6);
+  ASSERT_EQ(times.size(), 1u);
+  EXPECT_NEAR(times[0] - utc_to_gpst(from_calendar(2023, 1, 11, 1, 27, 51.0)).to_seconds(), 0.0, 1e-5);
+}
+
 }  // namespace
 }  // namespace skyray
