@@ -20,9 +20,10 @@
 //    use the classes) stays within 1 cm everywhere, and every method within
 //    1 cm at every epoch whose classes all agree (CR-WLS within 0.1 m there:
 //    its NLOS delays come from the reflector points themselves).
-//    Measured: 295/300 classes (98.3 %); a 60 s drive gives 90.4 % (the map's
-//    LOS / likely-blocked decisions are that sensitive to mm-level point
-//    changes: median 0.9 mm, p99 6 mm between the PCD and decoded points).
+//    Measured: 295/300 classes (98.3 %); a 60 s drive gives 90.4 %: the
+//    skyray mode's free-space carving is that sensitive to mm-level point
+//    changes (median 0.9 mm, p99 6 mm between the PCD and decoded points).
+//    Without carving (paper mode) every class is equal: tested below.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -158,8 +159,9 @@ double distance_m(const Fix& a, const Fix& b) {
 }
 
 ports::RunSummary run(const std::string& dataset, const std::string& name, bool expect_ok = true,
-                      std::string* err_out = nullptr) {
+                      std::string* err_out = nullptr, const PipelineParams& params = PipelineParams::skyray_mode()) {
   ports::RunOptions ro;
+  ro.params = params;
   ro.dataset_dir = dataset;
   ro.out_dir = g_root + "/run-" + name;
   ports::RunSummary rs;
@@ -321,6 +323,26 @@ TEST_F(StreamsE2e, TheSimulatorsStreamsDatasetMatchesWithinLidarQuantisation) {
   EXPECT_LT(c.worst_agreeing_m, 0.01);
   EXPECT_LT(c.worst_agreeing_crwls_m, 0.1);
   EXPECT_GT(c.agreeing_epochs, 0);
+}
+
+// Paper mode has no free-space carving, and then the mm-level LiDAR
+// differences move no decision: the raw-stream run equals the decoded-file
+// run in every class, and every method within 1 cm (measured: CR-WLS 4.6 mm
+// worst on the 60 s drive, from the reflector points behind its delays).
+TEST_F(StreamsE2e, InPaperModeTheStreamsRunEqualsTheFilesRun) {
+  const std::string ref_ds = make_dataset("files-cn0-paper", rinex_gnss(g_root + "/obs_cn0_rounded.rnx"), pcd_lidar(),
+                                          csv_attitude());
+  run(ref_ds, "files-cn0-paper", true, nullptr, PipelineParams::paper_mode());
+  const ports::RunSummary rs = run(d("streams"), "streams-paper", true, nullptr, PipelineParams::paper_mode());
+  EXPECT_TRUE(rs.input_warnings.empty());
+  const Comparison c = compare(g_root + "/run-files-cn0-paper", g_root + "/run-streams-paper");
+  std::printf("paper mode, streams vs files: classes %ld/%ld, worst wls %.4f m, worst others %.4f m (cr-wls %.4f m)\n",
+              c.same_class, c.sats, c.worst_wls_m, c.worst_agreeing_m, c.worst_agreeing_crwls_m);
+  EXPECT_GT(c.sats, 200);
+  EXPECT_EQ(c.same_class, c.sats);
+  EXPECT_EQ(c.agreeing_epochs, c.epochs);
+  EXPECT_LT(c.worst_agreeing_m, 0.01);
+  EXPECT_LT(c.worst_agreeing_crwls_m, 0.01);
 }
 
 TEST_F(StreamsE2e, DamagedUbxLogsAreFlaggedOrRefusedNeverACrash) {
