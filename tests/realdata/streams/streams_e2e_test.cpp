@@ -20,9 +20,10 @@
 //    use the classes) stays within 1 cm everywhere, and every method within
 //    1 cm at every epoch whose classes all agree (CR-WLS within 0.1 m there:
 //    its NLOS delays come from the reflector points themselves).
-//    Measured: 295/300 classes (98.3 %); a 60 s drive gives 90.4 % (the map's
-//    LOS / likely-blocked decisions are that sensitive to mm-level point
-//    changes: median 0.9 mm, p99 6 mm between the PCD and decoded points).
+//    Measured: 295/300 classes (98.3 %); a 60 s drive gives 90.4 %: the
+//    skyray mode's free-space carving is that sensitive to mm-level point
+//    changes (median 0.9 mm, p99 6 mm between the PCD and decoded points).
+//    Without carving (paper mode) every class is equal: tested below.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -41,6 +42,7 @@
 #include "ports/rinex/rinex_obs_reader.hpp"
 #include "ports/sim/sim_runner.hpp"
 #include "ports/streams/ubx_log_reader.hpp"
+#include "ports/streams/velodyne_capture_frames.hpp"
 #include "tests/common/test_data.hpp"
 
 namespace skyray {
@@ -157,8 +159,9 @@ double distance_m(const Fix& a, const Fix& b) {
 }
 
 ports::RunSummary run(const std::string& dataset, const std::string& name, bool expect_ok = true,
-                      std::string* err_out = nullptr) {
+                      std::string* err_out = nullptr, const PipelineParams& params = PipelineParams::skyray_mode()) {
   ports::RunOptions ro;
+  ro.params = params;
   ro.dataset_dir = dataset;
   ro.out_dir = g_root + "/run-" + name;
   ports::RunSummary rs;
@@ -322,6 +325,26 @@ TEST_F(StreamsE2e, TheSimulatorsStreamsDatasetMatchesWithinLidarQuantisation) {
   EXPECT_GT(c.agreeing_epochs, 0);
 }
 
+// Paper mode has no free-space carving, and then the mm-level LiDAR
+// differences move no decision: the raw-stream run equals the decoded-file
+// run in every class, and every method within 1 cm (measured: CR-WLS 4.6 mm
+// worst on the 60 s drive, from the reflector points behind its delays).
+TEST_F(StreamsE2e, InPaperModeTheStreamsRunEqualsTheFilesRun) {
+  const std::string ref_ds = make_dataset("files-cn0-paper", rinex_gnss(g_root + "/obs_cn0_rounded.rnx"), pcd_lidar(),
+                                          csv_attitude());
+  run(ref_ds, "files-cn0-paper", true, nullptr, PipelineParams::paper_mode());
+  const ports::RunSummary rs = run(d("streams"), "streams-paper", true, nullptr, PipelineParams::paper_mode());
+  EXPECT_TRUE(rs.input_warnings.empty());
+  const Comparison c = compare(g_root + "/run-files-cn0-paper", g_root + "/run-streams-paper");
+  std::printf("paper mode, streams vs files: classes %ld/%ld, worst wls %.4f m, worst others %.4f m (cr-wls %.4f m)\n",
+              c.same_class, c.sats, c.worst_wls_m, c.worst_agreeing_m, c.worst_agreeing_crwls_m);
+  EXPECT_GT(c.sats, 200);
+  EXPECT_EQ(c.same_class, c.sats);
+  EXPECT_EQ(c.agreeing_epochs, c.epochs);
+  EXPECT_LT(c.worst_agreeing_m, 0.01);
+  EXPECT_LT(c.worst_agreeing_crwls_m, 0.01);
+}
+
 TEST_F(StreamsE2e, DamagedUbxLogsAreFlaggedOrRefusedNeverACrash) {
   if (!standard_drive()) GTEST_SKIP() << "damage cases are sized for the 15 s drive";
   const std::string ubx = d("gnss/raw.ubx");
@@ -377,6 +400,25 @@ TEST_F(StreamsE2e, DamagedCapturesAreFlaggedOrRefusedNeverACrash) {
   EXPECT_EQ(rs.frames_inserted, 150);
   ASSERT_EQ(rs.input_warnings.size(), 1u);
   EXPECT_NE(rs.input_warnings[0].find("1 Velodyne data packet(s) dropped"), std::string::npos) << rs.input_warnings[0];
+  // 100 records (55 ms of packets) lost from the middle: the revolution they
+  // fall in is dropped, not smeared over the gap, and the gap is reported.
+  const std::string gap = damaged(pcap, "gap.pcap", [](std::string* b) {
+    const std::size_t rec = 16 + 42 + 1206;
+    b->erase(24 + 5000 * rec, 100 * rec);
+  });
+  rs = run(make_dataset("pcap-gap", gnss, pcap_lidar(gap), att), "pcap-gap");
+  EXPECT_GE(rs.frames_inserted, 148);
+  EXPECT_LE(rs.frames_inserted, 149);
+  ASSERT_EQ(rs.input_warnings.size(), 1u);
+  EXPECT_NE(rs.input_warnings[0].find("1 time gap(s)"), std::string::npos) << rs.input_warnings[0];
+  // The wrong model in dataset.yaml: the packet timing says HDL-32E.
+  {
+    std::string err;
+    run(make_dataset("pcap-model", gnss, "lidar:\n  pcap: " + pcap + "\n  model: VLP-16\n", att), "pcap-model", false,
+        &err);
+    EXPECT_NE(err.find("packet timing is an HDL-32E's"), std::string::npos) << err;
+    EXPECT_NE(err.find("lidar.model"), std::string::npos) << err;
+  }
   // Not a capture.
   const std::string noise = damaged(pcap, "noise.pcap", [](std::string* b) { b->assign(5000, '\x42'); });
   std::string err;
@@ -461,6 +503,51 @@ TEST(StreamsRealUbx, FixtureEpochsEqualConvbinsRinex) {
   EXPECT_FALSE(ubx.next(b.get()));
   EXPECT_GT(compared, 14 * 15);
   std::printf("real RAWX fixture: %d epochs, %d pseudoranges equal to convbin's RINEX\n", epochs, compared);
+}
+
+// Real Velodyne captures through the LiDAR stream reader.
+// * TIER IV's VLP-16 (dual return, 603 packets): its sensor clock is not UTC
+//   (140 s into its hour vs 1671 s of the capture's), so the frames go on the
+//   capture clock; frame 3 holds the 14 881 points `skyray decode` gives, and
+//   nebula's stamp of that scan (1673400472.138016708 UTC, the scan's end) is
+//   where our next frame starts.
+// * The HDL-32E cut (VeloView sample, PPS-synchronised): its own time is UTC
+//   (no warning); the first frame starts 1.07 s after the time its $GPRMC
+//   names (21:46:16 UTC; the sentence lags the packets), i.e. the right hour
+//   and second, with 2012's 16 leap seconds.
+TEST(StreamsRealVelodyne, CaptureClocksAndFrames) {
+  ports::ParseError err;
+  {
+    ports::VelodyneCaptureFrameReader r;
+    ASSERT_TRUE(r.open(test::shared_data("velodyne-vlp16-decoded-reference/vlp16_from_db3.pcap"), "VLP-16", &err))
+        << err.to_string();
+    std::vector<double> t;
+    std::vector<std::size_t> n;
+    double ts;
+    std::vector<LidarPoint> pts;
+    while (r.next(&ts, &pts)) {
+      t.push_back(ts);
+      n.push_back(pts.size());
+    }
+    ASSERT_EQ(t.size(), 5u);  // 4 revolutions + the 40-point start of a fifth
+    EXPECT_EQ(n[3], 14881u);
+    const double nebula_gpst = utc_to_gpst(GnssTime{1673400472 - 315964800, 0.138016708}).to_seconds();
+    EXPECT_NEAR(t[4] - nebula_gpst, 0.0, 0.001);
+    EXPECT_NEAR(t[3] - t[2], 0.1, 0.001);
+    ASSERT_EQ(r.warnings().size(), 1u);
+    EXPECT_NE(r.warnings()[0].find("not synchronised"), std::string::npos);
+  }
+  {
+    ports::VelodyneCaptureFrameReader r;
+    ASSERT_TRUE(r.open(test::shared_data("velodyne-pcap-small/hdl32e_lidarutils.pcap"), "HDL-32E", &err))
+        << err.to_string();
+    double ts;
+    std::vector<LidarPoint> pts;
+    ASSERT_TRUE(r.next(&ts, &pts));
+    const double rmc_gpst = utc_to_gpst(from_calendar(2012, 12, 11, 21, 46, 16.0)).to_seconds();
+    EXPECT_NEAR(ts - rmc_gpst, 0.0, 2.0) << std::fixed << ts << " vs " << rmc_gpst;  // measured: +1.07 s
+    EXPECT_TRUE(r.warnings().empty());
+  }
 }
 
 }  // namespace
