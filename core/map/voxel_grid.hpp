@@ -144,6 +144,8 @@ class VoxelGrid {
 
   const VoxelGridStats& stats() const { return stats_; }
   std::uint32_t capacity() const { return static_cast<std::uint32_t>(slots_.size()); }
+  std::uint32_t occupied_bricks() const { return brick_count_; }
+  std::uint32_t brick_capacity() const { return static_cast<std::uint32_t>(brick_slots_.size()); }
   Span<const VoxelSlot> slots() const { return Span<const VoxelSlot>(slots_.data(), slots_.size()); }
   void count_refused(std::uint64_t n) { stats_.refused_points += n; }
 

@@ -87,6 +87,12 @@ int run_run(int argc, char** argv) {
                static_cast<double>(s.map_bytes) / 1e6, s.seconds, opt.out_dir.c_str());
   for (int m = 0; m < 4; ++m)
     if (opt.methods[m]) std::fprintf(stderr, "  %-7s solved %d/%d\n", method_name(static_cast<Method>(m)), s.solved[m], s.epochs);
+  std::fprintf(stderr, "skyray run: map tables at peak: %u/%u voxel slots, %u/%u brick slots\n", s.peak_voxels,
+               s.voxel_slots, s.peak_bricks, s.brick_slots);
+  if (s.points_truncated + s.points_refused > 0)
+    std::fprintf(stderr, "skyray run: warning: map capacity: %llu points did not fit their frame slot, %llu were refused "
+                 "by the full grid (raise capacity: in params.yaml)\n",
+                 static_cast<unsigned long long>(s.points_truncated), static_cast<unsigned long long>(s.points_refused));
   if (s.extrapolation_warnings > 0)
     std::fprintf(stderr, "skyray run: warning: %d times attitude/pose were extrapolated more than %.2f s\n",
                  s.extrapolation_warnings, opt.params.max_extrapolation_s);

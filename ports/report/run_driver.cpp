@@ -1,5 +1,6 @@
 #include "ports/report/run_driver.hpp"
 
+#include <algorithm>
 #include <sys/stat.h>
 
 #include <chrono>
@@ -91,6 +92,8 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
     *err = std::string("pipeline parameters rejected: ") + to_string(st);
     return false;
   }
+  summary->voxel_slots = pipeline->map().grid().capacity();
+  summary->brick_slots = pipeline->map().grid().brick_capacity();
 
   mkdir(opt.out_dir.c_str(), 0755);
   // ENU origin of the .tum tracks: dataset.yaml, else the first truth point, else the first fix.
@@ -150,6 +153,9 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
       const InsertReport r =
           pipeline->insert_frame(frame_t, Span<const LidarPoint>(points.data(), points.size()), &extrap);
       if (r.status == Status::kOk || r.status == Status::kCapacityExceeded) ++summary->frames_inserted;
+      const VoxelGrid& grid = pipeline->map().grid();
+      summary->peak_voxels = std::max(summary->peak_voxels, grid.stats().occupied_voxels);
+      summary->peak_bricks = std::max(summary->peak_bricks, grid.occupied_bricks());
       if (extrap > opt.params.max_extrapolation_s) ++summary->extrapolation_warnings;
     }
     Span<const OracleLabel> lab;
@@ -201,6 +207,8 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
     *err = gnss.file() + ": no observation epochs";
     return false;
   }
+  summary->points_truncated = pipeline->map().stats().points_truncated;
+  summary->points_refused = pipeline->map().stats().points_refused;
   summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return true;
 }

@@ -27,6 +27,10 @@ struct RunSummary {
   int extrapolation_warnings = 0;
   double seconds = 0.0;
   std::size_t map_bytes = 0;
+  /// Map capacity use: points dropped because a frame slot or the grid was full
+  /// (MapStats), and the peak fill of the voxel and brick tables.
+  std::uint64_t points_truncated = 0, points_refused = 0;
+  std::uint32_t peak_voxels = 0, voxel_slots = 0, peak_bricks = 0, brick_slots = 0;
   /// Damage in the raw input streams that did not stop the run (dropped
   /// frames, gaps), one line each naming the file; empty for clean inputs.
   std::vector<std::string> input_warnings;

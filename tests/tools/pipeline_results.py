@@ -1,0 +1,139 @@
+#!/usr/bin/env python3
+"""Issue-5 evaluation of the LiDAR-aided pipeline on simulated drives.
+
+For every preset and seed: simulate (cached), `skyray run` in skyray mode, paper
+mode and with the truth labels (--nlos-oracle), `skyray eval` each, and print a
+markdown section with the per-seed and pooled figures the issue asks for.
+
+  tests/tools/pipeline_results.py [--build build] [--presets medium,deep]
+      [--seeds 1,2,3] [--duration-s 300] [--work build/pipeline_eval] [--out FILE]
+
+Every number in docs/results-pipeline.md comes from this command (fixed seeds).
+A 300 s drive writes ~4 GB of PCD frames; --keep-datasets keeps them for reruns.
+"""
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+MODES = [("skyray", []), ("paper", ["--mode", "paper"]), ("oracle", None)]
+
+
+def run(cmd, log):
+    with open(log, "w") as f:
+        r = subprocess.run(cmd, stdout=f, stderr=subprocess.STDOUT)
+    if r.returncode != 0:
+        sys.exit(f"pipeline_results: {' '.join(cmd)} failed (exit {r.returncode}), see {log}")
+
+
+def evaluate(sky, ds, out_dir, extra):
+    if not os.path.exists(os.path.join(out_dir, "rep", "report.json")):
+        run([sky, "run", ds] + extra + ["--out", out_dir], out_dir + ".run.log")
+        run([sky, "eval", ds, out_dir, "--out", os.path.join(out_dir, "rep")], out_dir + ".eval.log")
+    with open(os.path.join(out_dir, "rep", "report.json")) as f:
+        return json.load(f)
+
+
+def pct(x):
+    return "-" if x is None else f"{100.0 * x:.1f} %"
+
+
+def pooled_bins(reports):
+    bins = {}
+    for rep in reports:
+        for b in rep["nlos_detection"]:
+            k = (b["lo_deg"], b["hi_deg"])
+            acc = bins.setdefault(k, [0, 0, 0, 0])
+            acc[0] += b["true_nlos"]
+            acc[1] += b["detected"]
+            acc[2] += b["true_los"]
+            acc[3] += b["false_alarms"]
+    return bins
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--build", default="build")
+    ap.add_argument("--presets", default="medium,deep")
+    ap.add_argument("--seeds", default="1,2,3")
+    ap.add_argument("--duration-s", type=int, default=300)
+    ap.add_argument("--work", default=None)
+    ap.add_argument("--out", default="-")
+    ap.add_argument("--keep-datasets", action="store_true")
+    a = ap.parse_args()
+    sky = os.path.abspath(os.path.join(a.build, "skyray"))
+    work = os.path.abspath(a.work or os.path.join(a.build, "pipeline_eval"))
+    os.makedirs(work, exist_ok=True)
+    lines = []
+    for preset in a.presets.split(","):
+        per = {m: [] for m, _ in MODES}
+        rows = []
+        for seed in a.seeds.split(","):
+            ds = os.path.join(work, f"{preset}-s{seed}-{a.duration_s}s")
+            if not os.path.exists(os.path.join(ds, "dataset.yaml")):
+                run([sky, "sim", preset, "--seed", seed, "--duration-s", str(a.duration_s), "--out", ds], ds + ".sim.log")
+            for mode, extra in MODES:
+                if extra is None:
+                    extra = ["--nlos-oracle", os.path.join(ds, "truth", "nlos.csv")]
+                rep = evaluate(sky, ds, os.path.join(work, f"{preset}-s{seed}-{a.duration_s}s-{mode}"), extra)
+                per[mode].append(rep)
+                m = rep["methods"]
+                w, c = m["wls"], m["cr-wls"]
+                bins = {(b["lo_deg"], b["hi_deg"]): b for b in rep["nlos_detection"]}
+                det = lambda lo, hi: bins[(lo, hi)]["detection_rate"] if bins[(lo, hi)]["true_nlos"] else None
+                far = lambda lo, hi: bins[(lo, hi)]["false_alarm_rate"] if bins[(lo, hi)]["true_los"] else None
+                rows.append(
+                    f"| {seed} | {mode} | {w['mean_2d_m']:.2f} | {m['r-wls']['mean_2d_m']:.2f} | {c['mean_2d_m']:.2f} | "
+                    f"{c['mean_2d_m'] / w['mean_2d_m']:.3f} | {w['median_2d_m']:.2f} | {c['median_2d_m']:.2f} | "
+                    f"{c['median_2d_m'] / w['median_2d_m']:.3f} | {pct(c['availability'])} | "
+                    f"{pct(det(0, 30))} / {pct(far(0, 30))} | {pct(det(30, 60))} / {pct(far(30, 60))} | "
+                    f"{pct(det(60, 90))} / {pct(far(60, 90))} | {rep['delay']['pairs']} | "
+                    f"{rep['delay']['median_abs_error_m']:.2f} |")
+            if not a.keep_datasets:
+                shutil.rmtree(ds, ignore_errors=True)
+        lines.append(f"### `{preset}`, {a.duration_s} s, seeds {a.seeds}")
+        lines.append("")
+        lines.append("| seed | run | WLS mean | R-WLS mean | CR-WLS mean | CR/WLS | WLS median | CR-WLS median | "
+                     "CR/WLS median | avail. | det. / FA 0-30° | det. / FA 30-60° | det. / FA 60-90° | "
+                     "delay pairs | median abs delay err [m] |")
+        lines.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|---:|---:|")
+        lines += rows
+        lines.append("")
+        lines.append("Pooled over the seeds (detection / false alarm per elevation bin; CR-WLS / WLS mean of the per-seed means):")
+        lines.append("")
+        lines.append("| run | CR/WLS mean | CR/WLS median | 0-30° | 30-60° | 60-90° | gain vs oracle gain |")
+        lines.append("|---|---:|---:|---|---|---|---:|")
+        gain = {}
+        for mode, _ in MODES:
+            reps = per[mode]
+            wm = sum(r["methods"]["wls"]["mean_2d_m"] for r in reps) / len(reps)
+            cm = sum(r["methods"]["cr-wls"]["mean_2d_m"] for r in reps) / len(reps)
+            wmed = sum(r["methods"]["wls"]["median_2d_m"] for r in reps) / len(reps)
+            cmed = sum(r["methods"]["cr-wls"]["median_2d_m"] for r in reps) / len(reps)
+            gain[mode] = wm - cm
+            b = pooled_bins(reps)
+            cells = []
+            for k in ((0, 30), (30, 60), (60, 90)):
+                n, d, los, fa = b.get(k, [0, 0, 0, 0])
+                cells.append(f"{pct(d / n if n else None)} / {pct(fa / los if los else None)} ({n} NLOS, {los} LOS)")
+            og = gain.get("oracle")
+            rel = "-" if mode == "oracle" else None
+            lines.append(f"| {mode} | {cm / wm:.3f} | {cmed / wmed:.3f} | {cells[0]} | {cells[1]} | {cells[2]} | "
+                         f"{{rel_{mode}}} |")
+        og = gain["oracle"]
+        lines = [l.replace("{rel_skyray}", f"{gain['skyray'] / og:.2f}" if og > 0 else "-")
+                 .replace("{rel_paper}", f"{gain['paper'] / og:.2f}" if og > 0 else "-")
+                 .replace("{rel_oracle}", "1.00" if og > 0 else "-") for l in lines]
+        lines.append("")
+    text = "\n".join(lines) + "\n"
+    if a.out == "-":
+        sys.stdout.write(text)
+    else:
+        with open(a.out, "w") as f:
+            f.write(text)
+
+
+if __name__ == "__main__":
+    main()
