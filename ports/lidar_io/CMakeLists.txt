@@ -5,6 +5,7 @@ add_library(skyray_lidar_io STATIC
   sensor_track_readers.cpp
   map_arena.cpp
   pipeline_config.cpp
+  builtin_odometry.cpp
 )
-target_link_libraries(skyray_lidar_io PUBLIC skyray_ports skyray_pipeline yaml-cpp)
+target_link_libraries(skyray_lidar_io PUBLIC skyray_ports skyray_pipeline skyray_registration yaml-cpp)
 skyray_target_options(skyray_lidar_io)

@@ -38,8 +38,10 @@ std::vector<std::string> words(const std::string& line) {
 
 }  // namespace
 
-bool parse_pcd(const std::string& bytes, const std::string& name, std::vector<LidarPoint>* out, ParseError* err) {
+bool parse_pcd(const std::string& bytes, const std::string& name, std::vector<LidarPoint>* out, ParseError* err,
+               std::vector<float>* times) {
   out->clear();
+  if (times != nullptr) times->clear();
   std::vector<std::string> fields;
   std::vector<long> sizes, counts;
   std::vector<char> types;
@@ -90,7 +92,12 @@ bool parse_pcd(const std::string& bytes, const std::string& name, std::vector<Li
   long offset[3] = {0, 0, 0};
   long column[3] = {0, 0, 0};
   long stride = 0, ncol = 0;
+  long time_offset = -1, time_column = -1;  // optional per-point `time` (F4, s after the sweep start)
   for (std::size_t k = 0; k < fields.size(); ++k) {
+    if (fields[k] == "time" && types[k] == 'F' && sizes[k] == 4) {
+      time_offset = stride;
+      time_column = ncol;
+    }
     // PCD v0.7: SIZE is 1, 2, 4 or 8 bytes; a sane COUNT keeps the stride bounded.
     if (sizes[k] != 1 && sizes[k] != 2 && sizes[k] != 4 && sizes[k] != 8)
       return fail(err, name, line_no, "SIZE", "must be 1, 2, 4 or 8");
@@ -123,6 +130,7 @@ bool parse_pcd(const std::string& bytes, const std::string& name, std::vector<Li
       q.y_m = load_f32_le(p + offset[1]);
       q.z_m = load_f32_le(p + offset[2]);
       out->push_back(q);
+      if (times != nullptr && time_offset >= 0) times->push_back(load_f32_le(p + time_offset));
     }
     return true;
   }
@@ -145,6 +153,12 @@ bool parse_pcd(const std::string& bytes, const std::string& name, std::vector<Li
       q.y_m = static_cast<float>(v[1]);
       q.z_m = static_cast<float>(v[2]);
       out->push_back(q);
+      double tv = 0.0;
+      if (times != nullptr && time_column >= 0) {
+        if (!parse_real(w[static_cast<std::size_t>(time_column)], &tv))
+          return fail(err, name, line_no, "time", "not a number");
+        times->push_back(static_cast<float>(tv));
+      }
       ++read;
     }
     if (read != points) return fail(err, name, line_no, "POINTS", "fewer ascii rows than POINTS");
@@ -153,10 +167,10 @@ bool parse_pcd(const std::string& bytes, const std::string& name, std::vector<Li
   return fail(err, name, line_no, "DATA", "unsupported kind '" + data + "' (ascii or binary)");
 }
 
-bool read_pcd(const std::string& path, std::vector<LidarPoint>* out, ParseError* err) {
+bool read_pcd(const std::string& path, std::vector<LidarPoint>* out, ParseError* err, std::vector<float>* times) {
   std::string bytes;
   if (!slurp(path, &bytes, err)) return false;
-  return parse_pcd(bytes, path, out, err);
+  return parse_pcd(bytes, path, out, err, times);
 }
 
 bool read_kitti_bin(const std::string& path, std::vector<LidarPoint>* out, ParseError* err) {
@@ -176,12 +190,14 @@ bool read_kitti_bin(const std::string& path, std::vector<LidarPoint>* out, Parse
   return true;
 }
 
-bool read_point_file(const std::string& path, std::vector<LidarPoint>* out, ParseError* err) {
+bool read_point_file(const std::string& path, std::vector<LidarPoint>* out, ParseError* err,
+                     std::vector<float>* times) {
+  if (times != nullptr) times->clear();
   auto ends = [&](const char* ext) {
     const std::size_t n = std::strlen(ext);
     return path.size() >= n && path.compare(path.size() - n, n, ext) == 0;
   };
-  if (ends(".pcd")) return read_pcd(path, out, err);
+  if (ends(".pcd")) return read_pcd(path, out, err, times);
   if (ends(".bin")) return read_kitti_bin(path, out, err);
   return fail(err, path, 0, "file", "unknown point file type (.pcd or .bin)");
 }

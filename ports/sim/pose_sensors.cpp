@@ -92,6 +92,23 @@ bool write_odometry_tum(const std::string& path, const Trajectory& traj, const V
   return std::fclose(f) == 0;
 }
 
+bool write_lidar_truth_tum(const std::string& path, const Trajectory& traj, const VehicleRig& rig,
+                           const PoseOutputSpec& spec) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) return false;
+  const double rate = 10.0;
+  const int n = steps(spec.duration_s, rate);
+  for (int k = 0; k <= n; ++k) {
+    const double t = k / rate;
+    const BodyPose bp = traj.pose(t);
+    const Eigen::Quaterniond q = (bp.q_enu_body * rig.q_body_lidar).normalized();
+    const Eigen::Vector3d p = bp.pos_enu_m + bp.q_enu_body * rig.lidar_in_body_m;
+    std::fprintf(f, "%.3f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", spec.t0_gpst_s + t, p.x(), p.y(), p.z(), q.x(), q.y(),
+                 q.z(), q.w());
+  }
+  return std::fclose(f) == 0;
+}
+
 bool write_truth_csv(const std::string& path, const Trajectory& traj, const VehicleRig& rig, const PoseOutputSpec& spec) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) return false;

@@ -36,6 +36,12 @@ bool write_odometry_tum(const std::string& path, const Trajectory& traj, const V
 /// truth.csv at 10 Hz: `t,lat_deg,lon_deg,height_m` of the antenna.
 bool write_truth_csv(const std::string& path, const Trajectory& traj, const VehicleRig& rig, const PoseOutputSpec& spec);
 
+/// truth/lidar_poses.tum at 10 Hz: the exact pose of L in ENU (about the
+/// dataset's enu_origin), TUM `t tx ty tz qx qy qz qw`. An evaluation aid for
+/// built-in registration (docs/registration.md), not named in dataset.yaml.
+bool write_lidar_truth_tum(const std::string& path, const Trajectory& traj, const VehicleRig& rig,
+                           const PoseOutputSpec& spec);
+
 /// Antenna position in ENU at drive time t_s.
 Eigen::Vector3d antenna_enu(const Trajectory& traj, const VehicleRig& rig, double t_s);
 

@@ -259,6 +259,7 @@ bool run_sim(const SimOptions& opt, SimSummary* summary, std::string* err) {
   if (!write_attitude_csv((out / "ahrs/attitude.csv").string(), scene.ego, ps) ||
       !write_odometry_tum((out / "odom/poses.tum").string(), scene.ego, rig, ps) ||
       !write_truth_csv((out / "truth/truth.csv").string(), scene.ego, rig, ps) ||
+      !write_lidar_truth_tum((out / "truth/lidar_poses.tum").string(), scene.ego, rig, ps) ||
       !write_objects_csv((out / "sim/objects.csv").string(), scene)) {
     *err = opt.out_dir + ": cannot write the pose/truth files";
     return false;

@@ -18,3 +18,11 @@ target_link_libraries(memory_layout PRIVATE skyray_hal)
 skyray_target_options(memory_layout)
 
 set_target_properties(rinex_to_ubx ubx_replay memory_layout PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Accuracy of the built-in registration on simulated drives (docs/registration.md).
+if(TARGET skyray_report)
+  add_executable(skyray_registration_eval registration_eval_main.cpp)
+  target_link_libraries(skyray_registration_eval PRIVATE skyray_report)
+  skyray_target_options(skyray_registration_eval)
+  set_target_properties(skyray_registration_eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()
