@@ -11,20 +11,21 @@ namespace skyray {
 struct RegistrationParams {
   // --- preprocessing ----------------------------------------------------------
   bool motion_compensation = true;   ///< de-skew each point with its firing time (off: rigid sweep)
+  std::uint32_t warmup_frames = 3;   ///< sweeps registered rigidly before the velocity is known [-]
   double min_range_m = 2.5;          ///< closer returns (roof rack, ego car) are dropped [m]
   double max_range_m = 100.0;        ///< farther returns are dropped [m]
   double map_downsample_m = 0.5;     ///< per-frame voxel filter for points entering the local map [m]
   double source_downsample_m = 1.0;  ///< per-frame voxel filter for the points being registered [m]
   // --- local map --------------------------------------------------------------
   double voxel_size_m = 1.0;         ///< edge of a plane voxel (moments -> mean, normal) [m]
-  std::uint32_t min_plane_points = 6;  ///< a voxel needs this many points for a plane [-]
+  std::uint32_t min_plane_points = 4;  ///< a voxel needs this many points for a plane (a 1 m plane gets ~4 per sweep at 0.5 m downsampling) [-]
   double max_planarity = 0.08;       ///< smallest / middle covariance eigenvalue below this = plane [-]
   double min_plane_extent_m = 0.12;  ///< sqrt(middle eigenvalue) above this (rejects a single scan line) [m]
   std::uint32_t min_plane_frames = 3;  ///< sweeps that must have seen a voxel before it is matched (movers) [-]
   // --- Gauss-Newton -----------------------------------------------------------
   std::uint32_t max_iterations = 12;
   double convergence_m = 1e-4;       ///< stop when the update moves a point at 10 m less than this [m]
-  double initial_threshold_m = 1.5;  ///< correspondence threshold before any motion statistics [m]
+  double initial_threshold_m = 2.0;  ///< correspondence threshold of the first sweeps (speed unknown) [m]
   double min_threshold_m = 0.25;     ///< adaptive threshold clamp [m]
   double max_threshold_m = 1.0;
   double threshold_sigmas = 3.0;     ///< threshold = this x RMS model deviation (KISS-ICP's idea)

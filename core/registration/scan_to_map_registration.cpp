@@ -180,7 +180,7 @@ void ScanToMapRegistration::optimise(const Pose& pred, const Eigen::Matrix3d& r_
     const Eigen::Vector3d step = pose->t - last_.t;  // translation over the last frame interval
     for (std::uint32_t k = 0; k < n_src; ++k) {
       const Eigen::Vector3d rq = pose->r * st_.source_points[k];
-      const double frac = st_.source_frac[k];
+      const double frac = deskew_translation_ ? st_.source_frac[k] : 0.0;
       const Eigen::Vector3d pw = rq + pose->t + frac * step;
       VoxelPlane pl;
       if (!map_.nearest_plane(pw, gate, &pl)) continue;
@@ -299,10 +299,17 @@ RegistrationResult ScanToMapRegistration::register_frame(const RegistrationInput
   // Step 2: compensation and downsampling.
   const std::uint32_t n_src = prepare_points(in, pred, &out);
   mark_ground(out.map_points, n_src, pred, &out);
-  out.threshold_m = dev_n_ > 0 ? params_.threshold_sigmas * std::sqrt(dev_sum_sq_ / dev_n_) : params_.initial_threshold_m;
-  if (out.threshold_m < params_.min_threshold_m) out.threshold_m = params_.min_threshold_m;
-  if (out.threshold_m > params_.max_threshold_m) out.threshold_m = params_.max_threshold_m;
+  // Until a few motion statistics exist the speed is unknown: the wide start
+  // threshold lets the second sweep find its matches up to ~20 m/s.
+  if (dev_n_ < 3) {
+    out.threshold_m = params_.initial_threshold_m;
+  } else {
+    out.threshold_m = params_.threshold_sigmas * std::sqrt(dev_sum_sq_ / dev_n_);
+    if (out.threshold_m < params_.min_threshold_m) out.threshold_m = params_.min_threshold_m;
+    if (out.threshold_m > params_.max_threshold_m) out.threshold_m = params_.max_threshold_m;
+  }
 
+  deskew_translation_ = frames_ > params_.warmup_frames;
   // Step 3-4: registration, unless the map is empty.
   Pose est = pred;
   if (frames_ == 0 || map_.frames() == 0) {
@@ -322,8 +329,17 @@ RegistrationResult ScanToMapRegistration::register_frame(const RegistrationInput
     fallbacks_in_row_ = 0;
     out.health.first_frame = true;
   }
-  if (!out.health.too_few_points || out.health.first_frame) {
-    const Eigen::Vector3d step = frames_ > 0 ? Eigen::Vector3d(est.t - last_.t) : Eigen::Vector3d::Zero();
+  // Warm-up: the velocity is unknown for the first sweeps, so they are
+  // registered and mapped rigidly (consistently skewed); at the end of the
+  // warm-up the map restarts from the first fully compensated sweep. Mixing a
+  // skewed first sweep with compensated ones biased the start by 0.3-2.4 m
+  // (medium drive, and a 15 m/s synthetic street).
+  const bool end_of_warmup = frames_ == params_.warmup_frames && params_.motion_compensation &&
+                             !out.health.too_few_points && !out.health.first_frame;
+  if (end_of_warmup) map_.clear();
+  if (!out.health.too_few_points || out.health.first_frame || end_of_warmup) {
+    const Eigen::Vector3d step =
+        frames_ >= params_.warmup_frames ? Eigen::Vector3d(est.t - last_.t) : Eigen::Vector3d::Zero();
     for (std::uint32_t k = 0; k < out.map_points; ++k)
       st_.map_points[k] = est.r * st_.map_points[k] + est.t + static_cast<double>(st_.map_frac[k]) * step;
     if (map_.insert_frame(Span<const Eigen::Vector3d>(st_.map_points.data(), out.map_points)) != Status::kOk)

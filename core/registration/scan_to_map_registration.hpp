@@ -122,6 +122,7 @@ class ScanToMapRegistration {
   std::uint32_t dev_n_ = 0;
   double sensor_height_m_ = 0.0;  ///< LiDAR height above the road in the last sweep (0 = none)
   std::uint32_t fallbacks_in_row_ = 0;
+  bool deskew_translation_ = false;  ///< after the warm-up: translation de-skew inside the optimisation
 };
 
 }  // namespace skyray

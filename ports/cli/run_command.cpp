@@ -16,7 +16,7 @@ namespace {
 int run_usage(const char* msg) {
   if (msg != nullptr) std::fprintf(stderr, "skyray run: %s\n", msg);
   std::fprintf(stderr,
-               "usage: skyray run <dataset-dir> [--methods all|wls,wls-ne,r-wls,cr-wls] [--odometry file]\n"
+               "usage: skyray run <dataset-dir> [--methods all|wls,wls-ne,r-wls,cr-wls] [--odometry file|builtin]\n"
                "                  [--mode skyray|paper] [--nlos-oracle nlos.csv] [--config params.yaml] --out <run-dir>\n");
   return 2;
 }
@@ -55,7 +55,10 @@ int run_run(int argc, char** argv) {
     else if (a == "--nlos-oracle" && has_value) opt.nlos_oracle = argv[++i];
     else if (a == "--config" && has_value) config = argv[++i];
     else if (a == "--odometry" && has_value) {
-      if (std::strcmp(argv[++i], "file") != 0) return run_usage("--odometry builtin is not implemented yet; use file");
+      const char* v = argv[++i];
+      if (std::strcmp(v, "file") == 0) opt.odometry = ports::OdometrySource::kFile;
+      else if (std::strcmp(v, "builtin") == 0) opt.odometry = ports::OdometrySource::kBuiltin;
+      else return run_usage("--odometry is file or builtin");
     } else if (!a.empty() && a[0] == '-') return run_usage(("unknown option or missing value: " + a).c_str());
     else if (opt.dataset_dir.empty()) opt.dataset_dir = a;
     else return run_usage("one dataset folder only");
@@ -85,13 +88,17 @@ int run_run(int argc, char** argv) {
                static_cast<double>(s.map_bytes) / 1e6, s.seconds, opt.out_dir.c_str());
   for (int m = 0; m < 4; ++m)
     if (opt.methods[m]) std::fprintf(stderr, "  %-7s solved %d/%d\n", method_name(static_cast<Method>(m)), s.solved[m], s.epochs);
+  if (s.builtin_odometry)
+    std::fprintf(stderr, "skyray run: built-in odometry: %d frames, %.1f ms CPU per frame, %d degenerate, %d too few points, %d without ground\n",
+                 s.frames_inserted, s.frames_inserted > 0 ? 1e3 * s.registration_cpu_s / s.frames_inserted : 0.0,
+                 s.registration_degenerate, s.registration_too_few, s.registration_no_ground);
   if (s.extrapolation_warnings > 0)
     std::fprintf(stderr, "skyray run: warning: %d times attitude/pose were extrapolated more than %.2f s\n",
                  s.extrapolation_warnings, opt.params.max_extrapolation_s);
   return 0;
 }
 
-SKYRAY_REGISTER_COMMAND("run", "run <dataset-dir> [--methods all|wls,wls-ne,r-wls,cr-wls] [--mode skyray|paper] [--nlos-oracle nlos.csv] [--config params.yaml] --out <run-dir>", run_run);
+SKYRAY_REGISTER_COMMAND("run", "run <dataset-dir> [--methods all|wls,wls-ne,r-wls,cr-wls] [--odometry file|builtin] [--mode skyray|paper] [--nlos-oracle nlos.csv] [--config params.yaml] --out <run-dir>", run_run);
 
 }  // namespace skyray::cli
 #endif

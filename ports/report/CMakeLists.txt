@@ -5,6 +5,7 @@ add_library(skyray_report STATIC
   svg_plot.cpp
   eval_report.cpp
   registration_eval.cpp
+  run_compare.cpp
 )
 target_link_libraries(skyray_report PUBLIC skyray_lidar_io skyray_dataset skyray_ports skyray_pipeline)
 skyray_target_options(skyray_report)

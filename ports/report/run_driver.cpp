@@ -12,6 +12,7 @@
 #include "ports/io/nmea_output.hpp"
 #include "ports/io/solution_writer.hpp"
 #include "ports/io/track_readers.hpp"
+#include "ports/lidar_io/builtin_odometry.hpp"
 #include "ports/lidar_io/point_file_reader.hpp"
 #include "ports/lidar_io/sensor_track_readers.hpp"
 #include "ports/report/run_outputs.hpp"
@@ -46,6 +47,35 @@ void oracle_labels(const std::vector<NlosTruthRow>& rows, std::size_t* cursor, c
         labels[i] = rows[k].los == 1 ? OracleLabel::kClear : OracleLabel::kBlocked;
 }
 
+/// --odometry builtin: every sweep through core/registration before the epoch
+/// loop (each pose depends only on earlier sweeps, so this equals an online
+/// run); the track is also written to <run-dir>/odometry_builtin.tum.
+bool builtin_odometry_track(const DatasetConfig& cfg, const std::vector<FrameEntry>& frames,
+                            const std::vector<TimedPose>& attitude, const std::string& out_dir, RunSummary* summary,
+                            std::vector<TimedPose>* track, std::string* err) {
+  const auto& q = cfg.extrinsics.lidar_to_body_quat_wxyz;
+  std::vector<BuiltinOdometryFrame> recs;
+  BuiltinOdometryStats st;
+  ParseError pe;
+  if (!compute_builtin_odometry(frames, attitude, Eigen::Quaterniond(q[0], q[1], q[2], q[3]), RegistrationParams(),
+                                &recs, &st, &pe))
+    return fail_with(err, pe);
+  *track = poses_of(recs);
+  summary->builtin_odometry = true;
+  summary->registration_degenerate = st.degenerate;
+  summary->registration_too_few = st.too_few_points;
+  summary->registration_no_ground = st.no_ground;
+  summary->registration_cpu_s = st.registration_cpu_s;
+  mkdir(out_dir.c_str(), 0755);
+  if (std::FILE* f = std::fopen((out_dir + "/odometry_builtin.tum").c_str(), "w")) {
+    for (const TimedPose& p : *track)
+      std::fprintf(f, "%.3f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", p.t_s, p.t_m.x(), p.t_m.y(), p.t_m.z(), p.q.x(),
+                   p.q.y(), p.q.z(), p.q.w());
+    std::fclose(f);
+  }
+  return true;
+}
+
 }  // namespace
 
 bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
@@ -62,8 +92,14 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
     *err = cfg.root + "/dataset.yaml: field 'lidar.frames': skyray run needs PCD/KITTI frames (pcap not supported yet)";
     return false;
   }
-  if (cfg.attitude.empty() || cfg.odometry.empty()) {
-    *err = cfg.root + "/dataset.yaml: field 'attitude'/'odometry': both are required (no built-in odometry yet)";
+  if (cfg.attitude.empty()) {
+    *err = cfg.root + "/dataset.yaml: field 'attitude': required";
+    return false;
+  }
+  const bool builtin = opt.odometry == OdometrySource::kBuiltin ||
+                       (opt.odometry == OdometrySource::kAuto && cfg.odometry.empty());
+  if (!builtin && cfg.odometry.empty()) {
+    *err = cfg.root + "/dataset.yaml: field 'odometry': --odometry file needs it (or use --odometry builtin)";
     return false;
   }
   NavData nav;
@@ -73,8 +109,9 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
   std::vector<FrameEntry> frames;
   std::vector<TimedPose> attitude, odometry;
   if (!read_frames_csv(cfg.lidar_frames, &frames, &pe) || !read_attitude_csv(cfg.attitude, &attitude, &pe) ||
-      !read_poses_tum(cfg.odometry, &odometry, &pe))
+      (!builtin && !read_poses_tum(cfg.odometry, &odometry, &pe)))
     return fail_with(err, pe);
+  if (builtin && !builtin_odometry_track(cfg, frames, attitude, opt.out_dir, summary, &odometry, err)) return false;
   std::vector<NlosTruthRow> oracle;
   if (!opt.nlos_oracle.empty() && !read_nlos_csv(opt.nlos_oracle, &oracle, &pe)) return fail_with(err, pe);
 

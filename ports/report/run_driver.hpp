@@ -10,6 +10,9 @@
 
 namespace skyray::ports {
 
+/// Where the LiDAR poses come from (cli.md `--odometry file|builtin`).
+enum class OdometrySource { kAuto, kFile, kBuiltin };  ///< kAuto: the file if the dataset names one, else builtin
+
 struct RunOptions {
   std::string dataset_dir;
   std::string out_dir;
@@ -17,6 +20,7 @@ struct RunOptions {
   MapCapacity capacity;
   bool methods[4] = {true, true, true, true};  ///< indexed by Method
   std::string nlos_oracle;                     ///< nlos.csv replacing the map's decision; empty = off
+  OdometrySource odometry = OdometrySource::kAuto;
 };
 
 struct RunSummary {
@@ -27,6 +31,9 @@ struct RunSummary {
   int extrapolation_warnings = 0;
   double seconds = 0.0;
   std::size_t map_bytes = 0;
+  bool builtin_odometry = false;  ///< poses came from core/registration (then the counts below)
+  int registration_degenerate = 0, registration_too_few = 0, registration_no_ground = 0;
+  double registration_cpu_s = 0.0;
 };
 
 /// False with a one-line message (file, line, field) in *err on bad input.

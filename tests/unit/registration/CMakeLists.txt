@@ -1,0 +1,2 @@
+skyray_add_gtest(test_registration_scenes SOURCES test_registration_scenes.cpp LIBS skyray_registration LABELS registration)
+skyray_add_gtest(test_registration_noalloc SOURCES test_registration_noalloc.cpp LIBS skyray_registration LABELS registration)
