@@ -1,0 +1,4 @@
+find_package(benchmark REQUIRED)
+add_executable(bench_registration bench_registration.cpp)
+target_link_libraries(bench_registration PRIVATE skyray_registration skyray_map skyray_test_common benchmark::benchmark)
+skyray_target_options(bench_registration)
