@@ -3,11 +3,11 @@
 //  1. built-in registration against the simulator's exact LiDAR poses
 //     (truth/lidar_poses.tum): relative translation <= 0.5 %, rotation
 //     <= 0.05 deg/m and vertical drift <= 0.2 m over every 20 s window;
-//  2. `skyray run --odometry builtin` against a run on the true poses:
-//     CR-WLS mean 2D error not more than 5 % worse; class agreement at least that of the
-//     same true poses re-expressed in a map frame shifted by a fraction of a
-//     voxel (the classification's own sensitivity to the grid, see
-//     docs/registration.md: the 98 % agreement target is not met because of it).
+//  2. `skyray run --odometry builtin` against a run on the true poses: in
+//     paper mode >= 98 % same class and CR-WLS within 5 %; in skyray mode
+//     CR-WLS not more than 5 % worse and class agreement at least that of the
+//     same true poses in a map frame shifted by a fraction of a voxel (skyray
+//     mode's classification is itself grid-sensitive, docs/registration.md).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -101,8 +101,10 @@ TEST(RegistrationSimE2e, MediumSeed1AccuracyAndNlosAgreement) {
   }
   make_view(data, root + "/truth_view", "truth/lidar_poses.tum");
   make_view(data, root + "/shift_view", "truth/lidar_poses_shifted.tum");
-  auto run = [&](const std::string& dataset, ports::OdometrySource src, const std::string& out) {
+  auto run = [&](const std::string& dataset, ports::OdometrySource src, const std::string& out,
+                 const PipelineParams& params = PipelineParams::skyray_mode()) {
     ports::RunOptions o;
+    o.params = params;
     o.dataset_dir = dataset;
     o.out_dir = out;
     o.odometry = src;
@@ -128,6 +130,18 @@ TEST(RegistrationSimE2e, MediumSeed1AccuracyAndNlosAgreement) {
   // the shifted-grid run of the same true poses differs by 2.7 %: grid noise).
   EXPECT_LE(cr_builtin / cr_truth, 1.05);
   EXPECT_GE(builtin_vs_truth.class_share(), shift_vs_truth.class_share() - 0.02);
+
+  // Paper mode (no carving / unobserved-space reasoning) is grid-stable, and
+  // there the figures hold as written: >= 98 % and CR-WLS within 5 %.
+  run(root + "/truth_view", ports::OdometrySource::kFile, root + "/paper_truth", PipelineParams::paper_mode());
+  run(data, ports::OdometrySource::kBuiltin, root + "/paper_builtin", PipelineParams::paper_mode());
+  ports::ClassAgreement paper;
+  ASSERT_TRUE(ports::compare_sat_classes(root + "/paper_truth", root + "/paper_builtin", &paper, &err)) << err;
+  const double pcr_truth = cr_wls_mean(data, root + "/paper_truth"), pcr_builtin = cr_wls_mean(data, root + "/paper_builtin");
+  std::printf("paper mode: class agreement builtin/truth %.2f %%, CR-WLS truth %.3f m builtin %.3f m (ratio %.4f)\n",
+              100.0 * paper.class_share(), pcr_truth, pcr_builtin, pcr_builtin / pcr_truth);
+  EXPECT_GE(paper.class_share(), 0.98);
+  EXPECT_NEAR(pcr_builtin / pcr_truth, 1.0, 0.05);
   fs::remove_all(root);
 }
 

@@ -1,2 +1,5 @@
 skyray_add_gtest(test_registration_scenes SOURCES test_registration_scenes.cpp LIBS skyray_registration LABELS registration)
 skyray_add_gtest(test_registration_noalloc SOURCES test_registration_noalloc.cpp LIBS skyray_registration LABELS registration)
+if(TARGET skyray_lidar_io)
+  skyray_add_gtest(test_pcd_point_time SOURCES test_pcd_point_time.cpp LIBS skyray_lidar_io LABELS registration)
+endif()
