@@ -66,7 +66,6 @@ void ScanToMapRegistration::reset() {
   last_had_attitude_ = false;
   dev_sum_sq_ = 0.0;
   dev_n_ = 0;
-  sensor_height_m_ = 0.0;
   fallbacks_in_row_ = 0;
 }
 
@@ -141,7 +140,7 @@ void ScanToMapRegistration::mark_ground(std::uint32_t n_map, std::uint32_t n_src
     return;
   }
   const double road_z = -(0.5 + (best + 0.5) * 0.05);
-  sensor_height_m_ = -road_z;
+  out->sensor_height_m = -road_z;
   for (std::uint32_t k = 0; k < n_src; ++k) {
     const Eigen::Vector3d& p = st_.source_points[k];
     const double h2 = horizontal2(p);

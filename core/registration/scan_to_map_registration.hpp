@@ -82,6 +82,7 @@ struct RegistrationResult {
   double min_eigen_per_point = 0.0;
   double threshold_m = 0.0;      ///< correspondence threshold used
   double rms_residual_m = 0.0;   ///< point-to-plane, inliers
+  double sensor_height_m = 0.0;  ///< LiDAR above the road found in the sweep (0 = none)
 };
 
 class ScanToMapRegistration {
@@ -120,7 +121,6 @@ class ScanToMapRegistration {
   bool last_had_attitude_ = false;
   double dev_sum_sq_ = 0.0;
   std::uint32_t dev_n_ = 0;
-  double sensor_height_m_ = 0.0;  ///< LiDAR height above the road in the last sweep (0 = none)
   std::uint32_t fallbacks_in_row_ = 0;
   bool deskew_translation_ = false;  ///< after the warm-up: translation de-skew inside the optimisation
 };
