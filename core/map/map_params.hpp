@@ -5,6 +5,8 @@
 #pragma once
 #include <cstdint>
 
+#include "skyray/config.hpp"
+
 namespace skyray {
 
 /// How Alg. 2 decides "blocked" along a ray.
@@ -33,7 +35,7 @@ enum class ReflectorRule : std::uint8_t {
 
 struct MapParams {
   // --- grid -----------------------------------------------------------------
-  double voxel_size_m = 0.5;        ///< edge of a hash voxel [m]; 0.25..1.0 accepted
+  double voxel_size_m = config::kVoxelSizeM;  ///< edge of a hash voxel [m] (skyray/config.hpp); 0.25..1.0 accepted
   std::uint32_t max_probe = 32;     ///< linear-probing bound [slots]; full policy: point dropped+counted
   double max_load = 0.85;           ///< new voxels refused above this fill ratio of the table [-]
   // --- insert-time filters (all evaluated in the LiDAR frame) ---------------
@@ -72,15 +74,28 @@ struct MapParams {
   std::uint32_t carve_beams_per_frame = 2048;  ///< carving budget: beams of a frame evenly subsampled to this; 0 = all [-]
   std::uint32_t carve_frame_stride = 1;  ///< carve with every n-th frame; >1 leaves fresh trails of movers [-]
   bool carve_ego_volume = true;     ///< the vehicle's own box (at each pose) is free space
+  /// Transient returns: a voxel hit by one short run of frames (span < transient_max_span_frames)
+  /// and by none of the transient_delay_frames frames after it is retired like a carved
+  /// one. A bus driving ahead leaves such a trail right above the ego's later path,
+  /// where no beam of a later frame can carve it (the LiDAR looks at most ~11 deg up).
+  /// Static surfaces near the sensor are hit frame after frame, so they keep a long span.
+  bool transient_removal = true;
+  std::uint32_t transient_max_span_frames = 3;  ///< presence shorter than this many frames is transient [-]
+  std::uint32_t transient_delay_frames = 3;     ///< frames without a new hit before retiring [-]
+  double transient_max_range_m = 30.0;          ///< only voxels this close to the frame's sensor [m]
   // --- beyond the paper (b): unobserved space ---------------------------------
   bool unobserved_outcome = true;   ///< report "likely blocked" above occupied, never-observed columns
-  std::uint32_t unobserved_column_depth = 8;  ///< look this many voxels down for the column top [-]
+  /// A reflector's leg toward the satellite may cross never-observed space above an
+  /// occupied column (the usual case over the facade across a canyon); false: it must be LOS.
+  bool clearance_accepts_unobserved = false;
+  std::uint32_t unobserved_column_depth = 20;  ///< look this many voxels down for the column top [-]
 
   /// The paper's method literally: every improvement off.
   static MapParams paper() {
     MapParams p;
     p.carving = false;
     p.carve_ego_volume = false;
+    p.transient_removal = false;
     p.unobserved_outcome = false;
     p.reflector_rule = ReflectorRule::kClosest;
     p.require_facing = false;

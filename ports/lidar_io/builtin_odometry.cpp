@@ -38,7 +38,7 @@ Eigen::Vector3d body_rate_from_attitude(const std::vector<TimedPose>& attitude, 
   return den > 0.0 ? Eigen::Vector3d(num / den) : Eigen::Vector3d::Zero();
 }
 
-bool compute_builtin_odometry(const std::vector<FrameEntry>& frames, const std::vector<TimedPose>& attitude,
+bool compute_builtin_odometry(const SweepSource& next, const std::vector<TimedPose>& attitude,
                               const Eigen::Quaterniond& q_body_lidar, const RegistrationParams& params,
                               std::vector<BuiltinOdometryFrame>* out, BuiltinOdometryStats* stats, ParseError* err) {
   out->clear();
@@ -54,20 +54,23 @@ bool compute_builtin_odometry(const std::vector<FrameEntry>& frames, const std::
   std::size_t hint = 1;
   std::vector<LidarPoint> points;
   std::vector<float> times;
-  out->reserve(frames.size());
-  for (const FrameEntry& f : frames) {
-    if (!read_point_file(f.path, &points, err, &times)) return false;
+  double t_s = 0.0;
+  while (true) {
+    if (!next(&t_s, &points, &times, err)) {
+      if (err->set) return false;
+      break;
+    }
     RegistrationInput in;
-    in.t_s = f.t_s;
+    in.t_s = t_s;
     in.points = Span<const LidarPoint>(points.data(), points.size());
-    if (times.size() == points.size()) in.point_time_s = Span<const float>(times.data(), times.size());
+    if (times.size() == points.size() && !points.empty()) in.point_time_s = Span<const float>(times.data(), times.size());
     else ++stats->without_point_times;
     if (!attitude.empty()) {
-      const InterpolatedPose a = interpolate_pose(att, f.t_s, &hint);
+      const InterpolatedPose a = interpolate_pose(att, t_s, &hint);
       in.have_attitude = a.status == Status::kOk;
       in.q_enu_body = a.q;
       in.have_rate = in.have_attitude;
-      in.omega_body_rad_s = body_rate_from_attitude(attitude, f.t_s + 0.05, 0.2);  // sweep middle
+      in.omega_body_rad_s = body_rate_from_attitude(attitude, t_s + 0.05, 0.2);  // sweep middle
     }
     const double c0 = thread_cpu_s();
     const RegistrationResult r = reg.register_frame(in);
@@ -80,13 +83,26 @@ bool compute_builtin_odometry(const std::vector<FrameEntry>& frames, const std::
     stats->no_ground += r.health.no_ground;
     stats->map_truncated += r.health.map_truncated;
     BuiltinOdometryFrame rec;
-    rec.pose.t_s = f.t_s;
+    rec.pose.t_s = t_s;
     rec.pose.q = r.q_map_lidar;
     rec.pose.t_m = r.t_map_lidar_m;
     rec.result = r;
     out->push_back(rec);
   }
   return true;
+}
+
+bool compute_builtin_odometry(const std::vector<FrameEntry>& frames, const std::vector<TimedPose>& attitude,
+                              const Eigen::Quaterniond& q_body_lidar, const RegistrationParams& params,
+                              std::vector<BuiltinOdometryFrame>* out, BuiltinOdometryStats* stats, ParseError* err) {
+  std::size_t i = 0;
+  const SweepSource next = [&](double* t_s, std::vector<LidarPoint>* points, std::vector<float>* times,
+                               ParseError* e) {
+    if (i >= frames.size()) return false;
+    *t_s = frames[i].t_s;
+    return read_point_file(frames[i++].path, points, e, times);
+  };
+  return compute_builtin_odometry(next, attitude, q_body_lidar, params, out, stats, err);
 }
 
 std::vector<TimedPose> poses_of(const std::vector<BuiltinOdometryFrame>& frames) {

@@ -6,6 +6,7 @@
 // the pipeline. Each pose depends only on earlier sweeps, so running it ahead
 // of the epoch loop gives the same poses an online run would.
 #pragma once
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,8 +32,18 @@ struct BuiltinOdometryFrame {
   RegistrationResult result;
 };
 
-/// frames/attitude as read by sensor_track_readers; q_body_lidar from the
-/// dataset extrinsics. False with *err set on an unreadable point file.
+/// Hands out the next sweep: false at the end (err unset) or on bad input (err set).
+/// times may come back empty (no per-point time: that sweep is not compensated).
+using SweepSource = std::function<bool(double* t_s, std::vector<LidarPoint>* points, std::vector<float>* times,
+                                       ParseError* err)>;
+
+/// Every sweep of `next` in order; q_body_lidar from the dataset extrinsics.
+/// False with *err set on bad input.
+bool compute_builtin_odometry(const SweepSource& next, const std::vector<TimedPose>& attitude,
+                              const Eigen::Quaterniond& q_body_lidar, const RegistrationParams& params,
+                              std::vector<BuiltinOdometryFrame>* out, BuiltinOdometryStats* stats, ParseError* err);
+
+/// Same over frames.csv rows (PCD/KITTI files).
 bool compute_builtin_odometry(const std::vector<FrameEntry>& frames, const std::vector<TimedPose>& attitude,
                               const Eigen::Quaterniond& q_body_lidar, const RegistrationParams& params,
                               std::vector<BuiltinOdometryFrame>* out, BuiltinOdometryStats* stats, ParseError* err);

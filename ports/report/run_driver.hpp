@@ -31,6 +31,9 @@ struct RunSummary {
   int extrapolation_warnings = 0;
   double seconds = 0.0;
   std::size_t map_bytes = 0;
+  /// Damage in the raw input streams that did not stop the run (dropped
+  /// frames, gaps), one line each naming the file; empty for clean inputs.
+  std::vector<std::string> input_warnings;
   bool builtin_odometry = false;  ///< poses came from core/registration (then the counts below)
   int registration_degenerate = 0, registration_too_few = 0, registration_no_ground = 0;
   double registration_cpu_s = 0.0;
