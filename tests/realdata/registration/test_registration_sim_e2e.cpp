@@ -126,8 +126,8 @@ TEST(RegistrationSimE2e, MediumSeed1AccuracyAndNlosAgreement) {
               cr_truth, cr_builtin, cr_builtin / cr_truth);
   ASSERT_GT(builtin_vs_truth.compared, 1000);
   EXPECT_EQ(builtin_vs_truth.only_in_one, 0);
-  // Not worse than the true poses by more than 5 % (measured: 6 % better, 0.940;
-  // the shifted-grid run of the same true poses differs by 2.7 %: grid noise).
+  // Not worse than the true poses by more than 5 % (measured: 7 % better, 0.929,
+  // after merging main at 792716e; grid noise alone moves it by ~3 %).
   EXPECT_LE(cr_builtin / cr_truth, 1.05);
   EXPECT_GE(builtin_vs_truth.class_share(), shift_vs_truth.class_share() - 0.02);
 
