@@ -13,6 +13,7 @@
 #include "ports/io/nmea_output.hpp"
 #include "ports/io/solution_writer.hpp"
 #include "ports/io/track_readers.hpp"
+#include "ports/lidar_io/builtin_odometry.hpp"
 #include "ports/lidar_io/sensor_track_readers.hpp"
 #include "ports/report/run_inputs.hpp"
 #include "ports/report/run_outputs.hpp"
@@ -47,6 +48,39 @@ void oracle_labels(const std::vector<NlosTruthRow>& rows, std::size_t* cursor, c
         labels[i] = rows[k].los == 1 ? OracleLabel::kClear : OracleLabel::kBlocked;
 }
 
+/// --odometry builtin: every sweep through core/registration before the epoch
+/// loop (each pose depends only on earlier sweeps, so this equals an online
+/// run); the track is also written to <run-dir>/odometry_builtin.tum.
+bool builtin_odometry_track(const DatasetConfig& cfg, const std::vector<TimedPose>& attitude, const std::string& out_dir,
+                            RunSummary* summary, std::vector<TimedPose>* track, std::string* err) {
+  const auto& q = cfg.extrinsics.lidar_to_body_quat_wxyz;
+  std::vector<BuiltinOdometryFrame> recs;
+  BuiltinOdometryStats st;
+  ParseError pe;
+  LidarInput sweeps;  // a second pass over the same LiDAR input (its warnings come from the main pass)
+  std::vector<std::string> ignored;
+  if (!sweeps.open(cfg, &ignored, &pe)) return fail_with(err, pe);
+  const SweepSource next = [&sweeps](double* t_s, std::vector<LidarPoint>* points, std::vector<float>* times,
+                                     ParseError* e) { return sweeps.next(t_s, points, e, times); };
+  if (!compute_builtin_odometry(next, attitude, Eigen::Quaterniond(q[0], q[1], q[2], q[3]), RegistrationParams(), &recs,
+                                &st, &pe))
+    return fail_with(err, pe);
+  *track = poses_of(recs);
+  summary->builtin_odometry = true;
+  summary->registration_degenerate = st.degenerate;
+  summary->registration_too_few = st.too_few_points;
+  summary->registration_no_ground = st.no_ground;
+  summary->registration_cpu_s = st.registration_cpu_s;
+  mkdir(out_dir.c_str(), 0755);
+  if (std::FILE* f = std::fopen((out_dir + "/odometry_builtin.tum").c_str(), "w")) {
+    for (const TimedPose& p : *track)
+      std::fprintf(f, "%.3f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", p.t_s, p.t_m.x(), p.t_m.y(), p.t_m.z(), p.q.x(),
+                   p.q.y(), p.q.z(), p.q.w());
+    std::fclose(f);
+  }
+  return true;
+}
+
 }  // namespace
 
 bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
@@ -59,8 +93,14 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
     *err = cfg.root + "/dataset.yaml: field 'lidar': skyray run needs LiDAR frames (lidar.frames or lidar.pcap)";
     return false;
   }
-  if ((cfg.attitude.empty() && cfg.xsens.empty()) || cfg.odometry.empty()) {
-    *err = cfg.root + "/dataset.yaml: field 'attitude'/'odometry': both are required (attitude or xsens; no built-in odometry yet)";
+  if (cfg.attitude.empty() && cfg.xsens.empty()) {
+    *err = cfg.root + "/dataset.yaml: field 'attitude': required (attitude or xsens)";
+    return false;
+  }
+  const bool builtin = opt.odometry == OdometrySource::kBuiltin ||
+                       (opt.odometry == OdometrySource::kAuto && cfg.odometry.empty());
+  if (!builtin && cfg.odometry.empty()) {
+    *err = cfg.root + "/dataset.yaml: field 'odometry': --odometry file needs it (or use --odometry builtin)";
     return false;
   }
   NavData nav;
@@ -69,8 +109,10 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
   std::vector<TimedPose> attitude, odometry;
   if (!gnss.open(cfg, &nav, &summary->input_warnings, &pe) ||
       !lidar.open(cfg, &summary->input_warnings, &pe) ||
-      !load_attitude(cfg, &attitude, &summary->input_warnings, &pe) || !read_poses_tum(cfg.odometry, &odometry, &pe))
+      !load_attitude(cfg, &attitude, &summary->input_warnings, &pe) ||
+      (!builtin && !read_poses_tum(cfg.odometry, &odometry, &pe)))
     return fail_with(err, pe);
+  if (builtin && !builtin_odometry_track(cfg, attitude, opt.out_dir, summary, &odometry, err)) return false;
   std::vector<NlosTruthRow> oracle;
   if (!opt.nlos_oracle.empty() && !read_nlos_csv(opt.nlos_oracle, &oracle, &pe)) return fail_with(err, pe);
 

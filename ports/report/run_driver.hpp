@@ -10,6 +10,9 @@
 
 namespace skyray::ports {
 
+/// Where the LiDAR poses come from (cli.md `--odometry file|builtin`).
+enum class OdometrySource { kAuto, kFile, kBuiltin };  ///< kAuto: the file if the dataset names one, else builtin
+
 struct RunOptions {
   std::string dataset_dir;
   std::string out_dir;
@@ -17,6 +20,7 @@ struct RunOptions {
   MapCapacity capacity;
   bool methods[4] = {true, true, true, true};  ///< indexed by Method
   std::string nlos_oracle;                     ///< nlos.csv replacing the map's decision; empty = off
+  OdometrySource odometry = OdometrySource::kAuto;
 };
 
 struct RunSummary {
@@ -34,6 +38,9 @@ struct RunSummary {
   /// Damage in the raw input streams that did not stop the run (dropped
   /// frames, gaps), one line each naming the file; empty for clean inputs.
   std::vector<std::string> input_warnings;
+  bool builtin_odometry = false;  ///< poses came from core/registration (then the counts below)
+  int registration_degenerate = 0, registration_too_few = 0, registration_no_ground = 0;
+  double registration_cpu_s = 0.0;
 };
 
 /// False with a one-line message (file, line, field) in *err on bad input.

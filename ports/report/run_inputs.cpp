@@ -54,11 +54,12 @@ bool LidarInput::peek(double* t_s) {
   return true;
 }
 
-bool LidarInput::next(double* t_s, std::vector<LidarPoint>* points, ParseError* err) {
+bool LidarInput::next(double* t_s, std::vector<LidarPoint>* points, ParseError* err, std::vector<float>* times) {
+  if (times != nullptr) times->clear();
   if (capture_) return capture_->next(t_s, points);
   if (next_ >= frames_.size()) return false;
   *t_s = frames_[next_].t_s;
-  return read_point_file(frames_[next_++].path, points, err);
+  return read_point_file(frames_[next_++].path, points, err, times);
 }
 
 void LidarInput::collect_warnings(std::vector<std::string>* warnings) {

@@ -47,7 +47,9 @@ class LidarInput {
   /// GPST time of the next frame; false when there is none.
   bool peek(double* t_s);
   /// The next frame's points (frame L). False with err set on a bad point file.
-  bool next(double* t_s, std::vector<LidarPoint>* points, ParseError* err);
+  /// times (may be null): per-point firing time after t_s where the input has
+  /// it (PCD `time` field); cleared otherwise (e.g. pcap: not plumbed yet).
+  bool next(double* t_s, std::vector<LidarPoint>* points, ParseError* err, std::vector<float>* times = nullptr);
   /// Warnings found while reading (a capture reports damage as it goes).
   void collect_warnings(std::vector<std::string>* warnings);
 
