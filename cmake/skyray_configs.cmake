@@ -31,7 +31,7 @@ elseif(SKYRAY_CONFIG STREQUAL "hdl32-full")
   set(SKYRAY_CFG_POINTS_PER_FRAME 65536)    # HDL-32E sweep after the range/ego/ground filters
   set(SKYRAY_CFG_VOXEL_SIZE_M 0.5)
   set(SKYRAY_CFG_GRID_SLOTS 524288)         # 2^19 hash slots (x 0.85 load = 446 k voxels)
-  set(SKYRAY_CFG_BRICK_SLOTS 16384)         # 2^14 (x 0.85 = 13.9 k bricks)
+  set(SKYRAY_CFG_BRICK_SLOTS 8192)          # 2^13 (x 0.85 = 6.9 k bricks; 300 s sim peaks: medium 2557, deep 3726)
   set(SKYRAY_CFG_REVOLUTION_POINTS 73728)   # HDL-32E sweep: ~69 k returns at 10 Hz
 else()
   message(FATAL_ERROR "SKYRAY_CONFIG=${SKYRAY_CONFIG}: unknown configuration (vlp16-small | hdl32-full)")

@@ -88,7 +88,7 @@ struct MapParams {
   /// A reflector's leg toward the satellite may cross never-observed space above an
   /// occupied column (the usual case over the facade across a canyon); false: it must be LOS.
   bool clearance_accepts_unobserved = false;
-  std::uint32_t unobserved_column_depth = 20;  ///< look this many voxels down for the column top [-]
+  std::uint32_t unobserved_column_depth = 8;  ///< look this many voxels down for the column top [-]
 
   /// The paper's method literally: every improvement off.
   static MapParams paper() {

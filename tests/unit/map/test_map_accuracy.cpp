@@ -187,6 +187,7 @@ TEST(MapAccuracy, BusAheadCarvingAndSpecularDelay) {
   without.carving = false;
   without.carve_ego_volume = false;
   without.unobserved_outcome = false;  // (b) needs (a)'s observations
+  without.transient_removal = false;   // no moving-object handling at all (the paper's map)
   Fx fx_with(with), fx_without(without);
   Rates r_with, r_without, r_noun, r_dda, r_with_strict;
   // Strict false alarms (kNlos on a clear ray) split by where the ray was

@@ -63,13 +63,13 @@ struct Street {
 
 TEST(NlosClassifier, BlockedRayWithMirrorWallIsCorrectedByTheSpecularDelay) {
   // The reflected leg passes 5.9 m above the 5 m east wall. This one synthetic frame
-  // has no beams above that wall, so with the default 10 m column depth of the
-  // unobserved-space rule the leg is "likely blocked" and nothing is corrected
-  // (checked below); with a 4 m depth the space above the wall does not count.
-  PipelineParams shallow = PipelineParams::skyray_mode();
-  shallow.map.unobserved_column_depth = 8;
-  EXPECT_EQ(Street(PipelineParams::skyray_mode()).classify(90.0, 20.0).cls, SatClass::kNlosDeweighted);
-  const Street s(shallow);
+  // has no beams above that wall: with a 10 m column depth of the unobserved-space
+  // rule the leg is "likely blocked" and nothing is corrected (checked first); with
+  // the default 4 m depth the space that far above the wall does not count.
+  PipelineParams deep = PipelineParams::skyray_mode();
+  deep.map.unobserved_column_depth = 20;
+  EXPECT_EQ(Street(deep).classify(90.0, 20.0).cls, SatClass::kNlosDeweighted);
+  const Street s(PipelineParams::skyray_mode());
   const RayVerdict v = s.classify(90.0, 20.0);
   ASSERT_EQ(v.status, Status::kOk);
   EXPECT_EQ(v.outcome, RayOutcome::kNlos);
