@@ -107,7 +107,7 @@ void NlosPipeline::classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx
 Status NlosPipeline::process_epoch(const ObsEpoch& epoch, const NavView& nav, Span<const OracleLabel> oracle,
                                    EpochOutput* out) {
   out->status = Status::kOk;
-  out->n_nlos = out->n_corrected = 0;
+  out->n_nlos = out->n_corrected = out->n_corrections_rejected = 0;
   out->n = epoch.n < kMaxObsPerEpoch ? epoch.n : kMaxObsPerEpoch;
   if (!oracle.empty() && oracle.size() != static_cast<std::size_t>(epoch.n)) return Status::kInvalidArgument;
   const std::size_t n = static_cast<std::size_t>(out->n);
@@ -133,6 +133,7 @@ Status NlosPipeline::process_epoch(const ObsEpoch& epoch, const NavView& nav, Sp
       adjust_[i] = method_adjust(static_cast<Method>(m), out->sats[i].cls, out->sats[i].delay_m, params_.k_w);
     solvers_[m].solve(epoch, nav, Span<const MeasurementAdjust>(adjust_, n), &out->sol[m]);
   }
+  if (params_.validate_corrections) validate_corrections(epoch, nav, out);
   for (int m = 0; m < kNumMethods; ++m)
     for (std::size_t i = 0; i < n; ++i)
       out->sats[i].weight[m] = out->sol[m].sats[i].use == SatUse::kUsed ? out->sol[m].sats[i].weight : 0.0;
@@ -145,6 +146,47 @@ Status NlosPipeline::process_epoch(const ObsEpoch& epoch, const NavView& nav, Sp
     have_prev_ = true;
   }
   return out->status;
+}
+
+void NlosPipeline::validate_corrections(const ObsEpoch& epoch, const NavView& nav, EpochOutput* out) {
+  // Beyond the paper: a reflector the map found is only a hypothesis. With the
+  // CR-WLS fix, a corrected pseudorange whose residual r is below -delay/2 sits
+  // closer to the geometry uncorrected (|r + delay| < |r|): the correction made it
+  // worse, as when a truly LOS satellite is called NLOS and a ~25 m delay is taken
+  // off a good range. Such satellites fall back to de-weighting (eq. 11) and CR-WLS
+  // is solved once more. One pass only, so the cost is bounded (one extra solve).
+  SppSolution& cr = out->sol[static_cast<int>(Method::kCrWls)];
+  if (!cr.converged) return;
+  const std::size_t n = static_cast<std::size_t>(out->n);
+  bool changed = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    SatVerdict& v = out->sats[i];
+    if (v.cls != SatClass::kNlosCorrected || cr.sats[i].use != SatUse::kUsed) continue;
+    if (cr.sats[i].residual_m < -0.5 * v.delay_m) {
+      v.cls = SatClass::kNlosDeweighted;
+      v.correction_rejected = true;
+      --out->n_corrected;
+      ++out->n_corrections_rejected;
+      changed = true;
+    }
+  }
+  // The one-sided residual test (NLOS only lengthens a range) needs redundancy:
+  // with few satellites one bad range drags the fix and every residual is large.
+  if (params_.los_residual_limit_m > 0.0 && cr.n_used >= static_cast<int>(params_.los_residual_min_used)) {
+    for (std::size_t i = 0; i < n; ++i) {
+      SatVerdict& v = out->sats[i];
+      if ((v.cls != SatClass::kLos && v.cls != SatClass::kLosDefault) || cr.sats[i].use != SatUse::kUsed) continue;
+      if (cr.sats[i].residual_m > params_.los_residual_limit_m) {
+        v.cls = SatClass::kNlosDeweighted;
+        v.residual_flagged = true;
+        changed = true;
+      }
+    }
+  }
+  if (!changed) return;
+  for (std::size_t i = 0; i < n; ++i)
+    adjust_[i] = method_adjust(Method::kCrWls, out->sats[i].cls, out->sats[i].delay_m, params_.k_w);
+  solvers_[static_cast<int>(Method::kCrWls)].solve(epoch, nav, Span<const MeasurementAdjust>(adjust_, n), &cr);
 }
 
 }  // namespace skyray

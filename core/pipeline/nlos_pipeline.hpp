@@ -47,6 +47,10 @@ struct SatVerdict {
   RayOutcome outcome = RayOutcome::kLos;
   bool has_delay = false;
   double delay_m = 0.0;
+  /// The map found a reflector but the CR-WLS residual contradicted its delay
+  /// (PipelineParams::validate_corrections): cls became kNlosDeweighted.
+  bool correction_rejected = false;
+  bool residual_flagged = false;  ///< called LOS by the map, de-weighted by the CR-WLS residual test
   double weight[kNumMethods] = {0, 0, 0, 0};  ///< weight used by each method (0 = not used)
 };
 
@@ -60,6 +64,7 @@ struct EpochOutput {
   SatVerdict sats[kMaxObsPerEpoch];
   SppSolution sol[kNumMethods];
   std::uint32_t n_nlos = 0, n_corrected = 0;
+  std::uint32_t n_corrections_rejected = 0;  ///< corrected satellites turned de-weighted by the residual check
 };
 
 class NlosPipeline {
@@ -83,6 +88,7 @@ class NlosPipeline {
  private:
   void classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx_ecef_m, Span<const OracleLabel> oracle,
                 EpochOutput* out);
+  void validate_corrections(const ObsEpoch& epoch, const NavView& nav, EpochOutput* out);
 
   PipelineParams params_;
   PipelineSensors sensors_;

@@ -28,6 +28,15 @@ struct PipelineParams {
   std::uint32_t los_default_max_steps = 2;
   /// Largest accepted NLOS delay correction; larger reflector delays de-weight instead [m].
   double max_delay_m = 150.0;
+  /// Check each reflector delay against the CR-WLS residual and de-weight the
+  /// satellite instead when the correction made its range worse (beyond the paper).
+  bool validate_corrections = true;
+  /// With validate_corrections: a LOS satellite whose CR-WLS residual exceeds this
+  /// (NLOS only ever lengthens a range) is de-weighted too; 0 = off [m].
+  double los_residual_limit_m = 8.0;
+  /// ... applied only when CR-WLS used at least this many satellites (3 position +
+  /// up to 3 clock states, so >= 2 redundant measurements) [-].
+  std::uint32_t los_residual_min_used = 8;
   /// Solver options shared by the four methods (goGPS weighting, Wen's R-WLS curve).
   SppOptions spp;
 
@@ -49,6 +58,8 @@ struct PipelineParams {
     p.mode = PipelineMode::kPaper;
     p.map = MapParams::paper();
     p.k_w = 0.75;
+    p.validate_corrections = false;
+    p.los_residual_limit_m = 0.0;
     return p;
   }
 };

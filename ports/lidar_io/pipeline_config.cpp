@@ -53,6 +53,10 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
       if (!get(v, name, key, &s, err)) return false;
       if (!parse_system_letters(s.c_str(), &params->spp.systems))
         return fail(err, name, line, key, "system letters from G,R,E,C,J (e.g. G,C)");
+    } else if (key == "los_residual_limit_m") {
+      if (!get(v, name, key, &params->los_residual_limit_m, err)) return false;
+    } else if (key == "validate_corrections") {
+      if (!get(v, name, key, &params->validate_corrections, err)) return false;
     } else if (key == "max_delay_m") {
       if (!get(v, name, key, &params->max_delay_m, err)) return false;
     } else if (key == "elevation_mask_deg") {

@@ -133,6 +133,28 @@ bool evaluate_run(const std::string& dataset_dir, const std::string& run_dir, Ev
   }
   std::map<std::pair<long long, int>, const NlosTruthRow*> by_key;
   for (const NlosTruthRow& r : rows) by_key[{time_key(r.t_s), r.sat.index()}] = &r;
+  // Verdicts that came from the CR-WLS residual test rather than the map.
+  std::map<std::pair<long long, int>, bool> residual_only;
+  {
+    std::ifstream sf(run_dir + "/sats_source.csv");
+    std::string sl;
+    if (sf) {
+      out->has_map_bins = true;
+      std::getline(sf, sl);
+      while (std::getline(sf, sl)) {
+        const std::vector<std::string> w = split_csv(sl);
+        double t = 0;
+        SatId sat;
+        if (w.size() < 3 || !parse_real(w[0], &t) || !parse_sat_id(w[1].c_str(), static_cast<int>(w[1].size()), &sat))
+          continue;
+        if (w[2] == "residual") residual_only[{time_key(t), sat.index()}] = true;
+      }
+    }
+  }
+  for (int b = 0; b < 3; ++b) {
+    out->map_bins[b].lo_deg = 30.0 * b;
+    out->map_bins[b].hi_deg = 30.0 * (b + 1);
+  }
   std::ifstream f(run_dir + "/sats.csv");
   std::string line;
   long no = 0;
@@ -166,6 +188,15 @@ bool evaluate_run(const std::string& dataset_dir, const std::string& run_dir, Ev
     } else {
       ++bin.true_los;
       if (est_nlos) ++bin.false_alarms;
+    }
+    const bool map_nlos = est_nlos && residual_only.find({time_key(t), sat.index()}) == residual_only.end();
+    ElevationBinScore& mbin = out->map_bins[el < 30.0 ? 0 : el < 60.0 ? 1 : 2];
+    if (true_nlos) {
+      ++mbin.true_nlos;
+      if (map_nlos) ++mbin.detected;
+    } else {
+      ++mbin.true_los;
+      if (map_nlos) ++mbin.false_alarms;
     }
     double est = 0;
     if (cls == "NLOS_CORRECTED" && true_nlos && it->second->has_delay && it->second->delay_m > 0.0 &&
@@ -235,6 +266,25 @@ bool write_report(const EvalResult& r, const std::string& dir, std::string* err)
                   e.lo_deg, e.hi_deg, e.true_nlos, e.detected, e.detection_rate(), e.true_los, e.false_alarms,
                   e.false_alarm_rate(), k < 2 ? "," : "");
     js += b;
+  }
+  js += "  ],\n  \"nlos_detection_map\": [\n";
+  if (r.has_map_bins) {
+    md += "\nBy the LiDAR map alone (the CR-WLS residual test's extra de-weightings counted as LOS):\n\n"
+          "| elevation | true NLOS | detected | detection rate | true LOS | false alarms | false-alarm rate |\n"
+          "|---|---:|---:|---:|---:|---:|---:|\n";
+    for (int k = 0; k < 3; ++k) {
+      const ElevationBinScore& e = r.map_bins[k];
+      std::snprintf(b, sizeof b, "| %.0f-%.0f deg | %lld | %lld | %.1f %% | %lld | %lld | %.1f %% |\n", e.lo_deg,
+                    e.hi_deg, e.true_nlos, e.detected, 100.0 * e.detection_rate(), e.true_los, e.false_alarms,
+                    100.0 * e.false_alarm_rate());
+      md += b;
+      std::snprintf(b, sizeof b,
+                    "    {\"lo_deg\": %.0f, \"hi_deg\": %.0f, \"true_nlos\": %lld, \"detected\": %lld, \"detection_rate\": %.4f, "
+                    "\"true_los\": %lld, \"false_alarms\": %lld, \"false_alarm_rate\": %.4f}%s\n",
+                    e.lo_deg, e.hi_deg, e.true_nlos, e.detected, e.detection_rate(), e.true_los, e.false_alarms,
+                    e.false_alarm_rate(), k < 2 ? "," : "");
+      js += b;
+    }
   }
   std::snprintf(b, sizeof b,
                 "\nSatellite-epochs matched to a truth label: %lld.\n\n## NLOS delay (NLOS_CORRECTED vs true reflected delay)\n\n"

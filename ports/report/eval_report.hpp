@@ -27,6 +27,10 @@ struct ElevationBinScore {
 struct EvalResult {
   std::vector<MethodScore> methods;
   ElevationBinScore bins[3];
+  /// The same scores counting only the map's verdicts (sats_source.csv rows
+  /// marked `residual` count as LOS); has_map_bins when that file exists.
+  ElevationBinScore map_bins[3];
+  bool has_map_bins = false;
   long long matched_sats = 0;  ///< sats.csv rows with a known nlos.csv label
   long long delay_pairs = 0;   ///< NLOS_CORRECTED rows whose truth is reflected with a delay
   double delay_err_median_m = 0, delay_err_mean_m = 0, delay_abs_err_median_m = 0;

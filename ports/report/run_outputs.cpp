@@ -6,6 +6,11 @@ bool SatsCsvWriter::open(const std::string& path) {
   f_ = std::fopen(path.c_str(), "w");
   if (f_ == nullptr) return false;
   std::fprintf(f_, "t,sat,az_deg,el_deg,cn0_dbhz,class,delay_m,weight\n");
+  const std::size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+  src_ = std::fopen((dir + "sats_source.csv").c_str(), "w");
+  if (src_ == nullptr) return false;
+  std::fprintf(src_, "t,sat,source\n");
   return true;
 }
 
@@ -21,12 +26,16 @@ void SatsCsvWriter::write(double t_s, const EpochOutput& out, Method m) {
     std::fprintf(f_, "%.1f,%s,", v.cn0_dbhz, sat_class_name(v.cls));
     if (v.has_delay) std::fprintf(f_, "%.3f", v.delay_m);
     std::fprintf(f_, ",%.6g\n", v.weight[static_cast<int>(m)]);
+    if (src_ != nullptr && (v.residual_flagged || v.correction_rejected))
+      std::fprintf(src_, "%.3f,%s,%s\n", t_s, name, v.residual_flagged ? "residual" : "rejected_correction");
   }
 }
 
 void SatsCsvWriter::close() {
   if (f_ != nullptr) std::fclose(f_);
   f_ = nullptr;
+  if (src_ != nullptr) std::fclose(src_);
+  src_ = nullptr;
 }
 
 bool TumWriter::open(const std::string& path, const Geodetic& enu_origin) {

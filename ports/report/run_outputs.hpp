@@ -20,6 +20,10 @@ class SatsCsvWriter {
 
  private:
   std::FILE* f_ = nullptr;
+  /// sats_source.csv: `t,sat,source` for the rows whose class did not come from
+  /// the map alone (`residual`: LOS by the map, de-weighted by the CR-WLS residual
+  /// test; `rejected_correction`: the map's reflector delay failed that test).
+  std::FILE* src_ = nullptr;
 };
 
 class TumWriter {
