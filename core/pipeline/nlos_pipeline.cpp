@@ -17,6 +17,7 @@ Status NlosPipeline::init(const PipelineParams& params, const MapStorageView& st
   for (SppSolver& solver : solvers_) solver = SppSolver(params.spp);
   odo_hint_ = att_hint_ = 1;
   have_prev_ = false;
+  have_frame_ = false;
   return Status::kOk;
 }
 
@@ -40,8 +41,25 @@ InsertReport NlosPipeline::insert_frame(double t_s, Span<const LidarPoint> point
   in.points = points;
   in.q_map_lidar = pose.q;
   in.t_map_lidar_m = pose.t_m;
-  return map_.insert_frame(in);
+  const InsertReport r = map_.insert_frame(in);
+  if (r.status == Status::kOk || r.status == Status::kCapacityExceeded) {
+    // The map's age is that of its newest sweep (frames arrive in time order).
+    if (!have_frame_ || t_s > newest_frame_t_s_) newest_frame_t_s_ = t_s;
+    have_frame_ = true;
+  }
+  return r;
 }
+
+namespace {
+
+/// approx moved by an east/north/up vector taken at approx (the prior-offset hook).
+Eigen::Vector3d offset_approx(const Eigen::Vector3d& approx_ecef_m, const double offset_enu_m[3]) {
+  if (offset_enu_m[0] == 0.0 && offset_enu_m[1] == 0.0 && offset_enu_m[2] == 0.0) return approx_ecef_m;
+  const Geodetic g = ecef_to_geodetic(approx_ecef_m);
+  return enu_to_ecef(Eigen::Vector3d(offset_enu_m[0], offset_enu_m[1], offset_enu_m[2]), g);
+}
+
+}  // namespace
 
 void NlosPipeline::classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx_ecef_m,
                             Span<const OracleLabel> oracle, EpochOutput* out) {
@@ -61,8 +79,18 @@ void NlosPipeline::classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx
   rin.q_map_lidar = odo.q;
   rin.t_map_lidar_m = odo.t_m;
   const Result<RayFrame> frame = make_ray_frame(rin);
-  const bool can_march = att.status == Status::kOk && odo.status == Status::kOk && frame.ok();
-  if (!can_march) out->status = frame.ok() ? Status::kNotFound : frame.status();
+  const bool have_frame = att.status == Status::kOk && odo.status == Status::kOk && frame.ok();
+  if (!have_frame) out->status = frame.ok() ? Status::kNotFound : frame.status();
+  // Refusals (docs/pipeline.md "Faults"): a verdict from a map that no longer
+  // follows the vehicle, or from a ray frame guessed across a sensor gap, is
+  // evidence of nothing; LOS_DEFAULT leaves the satellite at its WLS weight.
+  out->attitude_nearest_s = att.nearest_sample_s;
+  out->pose_nearest_s = odo.nearest_sample_s;
+  out->map_age_s = have_frame_ ? t_s - newest_frame_t_s_ : -1.0;
+  out->faults.map_stale = !have_frame_ || out->map_age_s > params_.max_map_age_s;
+  out->faults.track_gap = have_frame && (att.nearest_sample_s > params_.max_extrapolation_s ||
+                                         odo.nearest_sample_s > params_.max_extrapolation_s);
+  const bool can_march = have_frame && !out->faults.map_stale && !out->faults.track_gap;
 
   const Geodetic origin = ecef_to_geodetic(approx_ecef_m);
   const RayMarcher marcher(map_);
@@ -82,6 +110,7 @@ void NlosPipeline::classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx
       v.cls = SatClass::kBelowMask;
       continue;
     }
+    ++out->n_usable;
     if (!can_march) {
       v.cls = SatClass::kLosDefault;
       continue;
@@ -108,6 +137,10 @@ Status NlosPipeline::process_epoch(const ObsEpoch& epoch, const NavView& nav, Sp
                                    EpochOutput* out) {
   out->status = Status::kOk;
   out->n_nlos = out->n_corrected = 0;
+  out->n_usable = 0;
+  out->faults = EpochFaults();
+  out->map_age_s = -1.0;
+  out->attitude_nearest_s = out->pose_nearest_s = 0.0;
   out->n = epoch.n < kMaxObsPerEpoch ? epoch.n : kMaxObsPerEpoch;
   if (!oracle.empty() && oracle.size() != static_cast<std::size_t>(epoch.n)) return Status::kInvalidArgument;
   const std::size_t n = static_cast<std::size_t>(out->n);
@@ -117,17 +150,20 @@ Status NlosPipeline::process_epoch(const ObsEpoch& epoch, const NavView& nav, Sp
   SppSolution& wls = out->sol[static_cast<int>(Method::kWls)];
   solvers_[0].solve(epoch, nav, Span<const MeasurementAdjust>(), &wls);
   out->have_approx = wls.converged || have_prev_;
-  const Eigen::Vector3d approx = wls.converged ? wls.pos_ecef_m : prev_ecef_m_;
   if (out->have_approx) {
-    classify(epoch, approx, oracle, out);
+    classify(epoch, offset_approx(wls.converged ? wls.pos_ecef_m : prev_ecef_m_, params_.approx_offset_enu_m),
+             oracle, out);
   } else {
     for (std::size_t i = 0; i < n; ++i) {
       out->sats[i] = SatVerdict();
       out->sats[i].sat = epoch.sats[i].sat;
       out->sats[i].cn0_dbhz = epoch.sats[i].sig[0].cn0_dbhz;
       out->sats[i].cls = wls.sats[i].use == SatUse::kNoEphemeris ? SatClass::kNoEphemeris : SatClass::kLosDefault;
+      // No elevation without a position: every satellite with an ephemeris counts.
+      if (out->sats[i].cls != SatClass::kNoEphemeris) ++out->n_usable;
     }
   }
+  out->faults.few_sats = out->n_usable < params_.min_redundant_sats;
   for (int m = 1; m < kNumMethods; ++m) {
     for (std::size_t i = 0; i < n; ++i)
       adjust_[i] = method_adjust(static_cast<Method>(m), out->sats[i].cls, out->sats[i].delay_m, params_.k_w);

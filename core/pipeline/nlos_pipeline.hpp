@@ -50,12 +50,25 @@ struct SatVerdict {
   double weight[kNumMethods] = {0, 0, 0, 0};  ///< weight used by each method (0 = not used)
 };
 
+/// Why an epoch was not classified, or is weak (docs/pipeline.md "Faults").
+/// All false on a healthy epoch; `skyray run` counts each and writes epochs.csv.
+struct EpochFaults {
+  bool map_stale = false;  ///< no frame yet, or the newest is older than max_map_age_s: not classified
+  bool track_gap = false;  ///< attitude or pose farther than max_extrapolation_s from any sample: not classified
+  bool few_sats = false;   ///< fewer than min_redundant_sats usable satellites: no redundancy
+};
+
 struct EpochOutput {
   Status status = Status::kOk;        ///< kOk; else why no classification was possible
   bool have_approx = false;           ///< an approximate position existed (else every sat is LOS by default)
   double attitude_extrapolated_s = 0.0;
   double pose_extrapolated_s = 0.0;
   bool extrapolation_warning = false; ///< either exceeded params.max_extrapolation_s
+  double attitude_nearest_s = 0.0;    ///< distance to the nearest attitude sample (sees gaps inside the track)
+  double pose_nearest_s = 0.0;        ///< the same for the odometry track
+  double map_age_s = -1.0;            ///< epoch time minus the newest inserted frame's time; < 0: no frame yet
+  int n_usable = 0;                   ///< satellites with ephemeris above the mask
+  EpochFaults faults;
   int n = 0;
   SatVerdict sats[kMaxObsPerEpoch];
   SppSolution sol[kNumMethods];
@@ -93,6 +106,8 @@ class NlosPipeline {
   std::size_t odo_hint_ = 1, att_hint_ = 1;
   bool have_prev_ = false;
   Eigen::Vector3d prev_ecef_m_ = Eigen::Vector3d::Zero();
+  bool have_frame_ = false;
+  double newest_frame_t_s_ = 0.0;
 };
 
 }  // namespace skyray

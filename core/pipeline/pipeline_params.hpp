@@ -26,6 +26,23 @@ struct PipelineParams {
   /// within this many march steps) is LOS by default: the map holds nothing that
   /// could have blocked it, so the verdict carries no evidence [-].
   std::uint32_t los_default_max_steps = 2;
+  /// A map whose newest frame is older than this at the epoch is stale: no ray
+  /// is marched and every satellite above the mask is LOS_DEFAULT (the epoch is
+  /// flagged). Without LiDAR the window stops following the vehicle (at 10 m/s,
+  /// 1 s is 10 m of road the map has not seen from there) and its moving objects
+  /// are where they were; no verdict is better than one from the wrong street.
+  /// 1 s tolerates a few dropped sweeps of a 10 Hz LiDAR [s].
+  double max_map_age_s = 1.0;
+  /// Fewer usable satellites (ephemeris, above the mask) than this: the epoch is
+  /// flagged. With 4 + clocks unknowns and no spare measurement, re-weighting
+  /// changes nothing, an exclusion leaves the fix unsolvable and a wrong delay
+  /// correction moves it unchecked [-].
+  int min_redundant_sats = 5;
+  /// Experiment hook (issue 5: "NLOS detection needs no accurate prior"): the
+  /// approximate position that gives azimuth/elevation is moved by this vector,
+  /// east/north/up at that position. Zero in production; the ray frame comes
+  /// from the pose and attitude, never from this position [m].
+  double approx_offset_enu_m[3] = {0.0, 0.0, 0.0};
   /// Largest accepted NLOS delay correction; larger reflector delays de-weight instead [m].
   double max_delay_m = 150.0;
   /// Solver options shared by the four methods (goGPS weighting, Wen's R-WLS curve).

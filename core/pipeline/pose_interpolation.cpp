@@ -12,12 +12,14 @@ InterpolatedPose interpolate_pose(Span<const TimedPose> track, double t_s, std::
     out.q = p.q.normalized();
     out.t_m = p.t_m;
     out.extrapolated_s = t_s < p.t_s ? p.t_s - t_s : t_s - p.t_s;
+    out.nearest_sample_s = out.extrapolated_s;
     return out;
   }
   if (t_s >= track[n - 1].t_s) {
     out.q = track[n - 1].q.normalized();
     out.t_m = track[n - 1].t_m;
     out.extrapolated_s = t_s - track[n - 1].t_s;
+    out.nearest_sample_s = out.extrapolated_s;
     return out;
   }
   // First index k with track[k].t_s > t_s (k in [1, n-1]); the hint walks forward.
@@ -30,6 +32,8 @@ InterpolatedPose interpolate_pose(Span<const TimedPose> track, double t_s, std::
   const double f = span_s > 0.0 ? (t_s - a.t_s) / span_s : 0.0;
   out.q = a.q.normalized().slerp(f, b.q.normalized());
   out.t_m = a.t_m + f * (b.t_m - a.t_m);
+  const double to_a_s = t_s - a.t_s, to_b_s = b.t_s - t_s;
+  out.nearest_sample_s = to_a_s < to_b_s ? to_a_s : to_b_s;
   return out;
 }
 

@@ -23,6 +23,10 @@ struct InterpolatedPose {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   Eigen::Vector3d t_m = Eigen::Vector3d::Zero();
   double extrapolated_s = 0.0;  ///< 0 inside the track, else the distance to its nearest end [s]
+  /// Distance from the query to the nearest sample, inside or outside the span [s].
+  /// Unlike extrapolated_s it also sees a gap *inside* the track (dropped AHRS
+  /// rows): slerp across a 3 s hole is as much a guess as holding the last sample.
+  double nearest_sample_s = 0.0;
 };
 
 /// Track sorted by time. `hint` (in/out, may be null) speeds up monotone queries.

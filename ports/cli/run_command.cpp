@@ -1,7 +1,9 @@
 // skyray run: a dataset folder through the 3D-LiDAR-aided pipeline, four methods
 // from one pass (docs/cli.md; library: ports/report/run_driver.hpp).
 #ifdef SKYRAY_HAVE_PIPELINE  // host builds with yaml-cpp (ports/lidar_io, ports/report)
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -17,7 +19,8 @@ int run_usage(const char* msg) {
   if (msg != nullptr) std::fprintf(stderr, "skyray run: %s\n", msg);
   std::fprintf(stderr,
                "usage: skyray run <dataset-dir> [--methods all|wls,wls-ne,r-wls,cr-wls] [--odometry file|builtin]\n"
-               "                  [--mode skyray|paper] [--nlos-oracle nlos.csv] [--config params.yaml] --out <run-dir>\n");
+               "                  [--mode skyray|paper] [--nlos-oracle nlos.csv] [--config params.yaml] --out <run-dir>\n"
+               "                  [--lidar-time-offset-s S] [--prior-offset-m E,N,U]   (faults, experiments)\n");
   return 2;
 }
 
@@ -41,11 +44,29 @@ bool parse_methods(const std::string& s, bool methods[4]) {
   return true;
 }
 
+bool parse_number(const char* s, double* v) {
+  char* end = nullptr;
+  *v = std::strtod(s, &end);
+  return end != s && *end == '\0' && std::isfinite(*v);
+}
+
+/// "E,N,U" (metres) for --prior-offset-m.
+bool parse_enu(const std::string& s, double enu[3]) {
+  std::size_t p = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t q = s.find(',', p);
+    if ((k < 2) != (q != std::string::npos)) return false;
+    if (!parse_number(s.substr(p, q == std::string::npos ? std::string::npos : q - p).c_str(), &enu[k])) return false;
+    p = q + 1;
+  }
+  return true;
+}
+
 }  // namespace
 
 int run_run(int argc, char** argv) {
   ports::RunOptions opt;
-  std::string mode = "skyray", config, methods = "all";
+  std::string mode = "skyray", config, methods = "all", prior_offset;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
@@ -54,6 +75,9 @@ int run_run(int argc, char** argv) {
     else if (a == "--methods" && has_value) methods = argv[++i];
     else if (a == "--nlos-oracle" && has_value) opt.nlos_oracle = argv[++i];
     else if (a == "--config" && has_value) config = argv[++i];
+    else if (a == "--lidar-time-offset-s" && has_value) {
+      if (!parse_number(argv[++i], &opt.lidar_time_offset_s)) return run_usage("--lidar-time-offset-s takes seconds");
+    } else if (a == "--prior-offset-m" && has_value) prior_offset = argv[++i];
     else if (a == "--odometry" && has_value) {
       const char* v = argv[++i];
       if (std::strcmp(v, "file") == 0) opt.odometry = ports::OdometrySource::kFile;
@@ -76,6 +100,8 @@ int run_run(int argc, char** argv) {
       return 2;
     }
   }
+  if (!prior_offset.empty() && !parse_enu(prior_offset, opt.params.approx_offset_enu_m))
+    return run_usage("--prior-offset-m takes E,N,U in metres");
   ports::RunSummary s;
   std::string err;
   const bool ok = ports::run_dataset(opt, &s, &err);
@@ -100,6 +126,15 @@ int run_run(int argc, char** argv) {
     std::fprintf(stderr, "skyray run: built-in odometry: %d frames, %.1f ms CPU per frame, %d degenerate, %d too few points, %d without ground\n",
                  s.frames_inserted, s.frames_inserted > 0 ? 1e3 * s.registration_cpu_s / s.frames_inserted : 0.0,
                  s.registration_degenerate, s.registration_too_few, s.registration_no_ground);
+  if (s.epochs_map_stale > 0)
+    std::fprintf(stderr, "skyray run: warning: %d epochs not classified: map stale (no LiDAR frame for more than %.2f s)\n",
+                 s.epochs_map_stale, opt.params.max_map_age_s);
+  if (s.epochs_track_gap > 0)
+    std::fprintf(stderr, "skyray run: warning: %d epochs not classified: attitude or pose more than %.2f s from any sample\n",
+                 s.epochs_track_gap, opt.params.max_extrapolation_s);
+  if (s.epochs_few_sats > 0)
+    std::fprintf(stderr, "skyray run: warning: %d epochs with fewer than %d usable satellites (no redundancy)\n",
+                 s.epochs_few_sats, opt.params.min_redundant_sats);
   if (s.extrapolation_warnings > 0)
     std::fprintf(stderr, "skyray run: warning: %d times attitude/pose were extrapolated more than %.2f s\n",
                  s.extrapolation_warnings, opt.params.max_extrapolation_s);

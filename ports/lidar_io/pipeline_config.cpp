@@ -53,6 +53,11 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
       if (!get(v, name, key, &s, err)) return false;
       if (!parse_system_letters(s.c_str(), &params->spp.systems))
         return fail(err, name, line, key, "system letters from G,R,E,C,J (e.g. G,C)");
+    } else if (key == "max_map_age_s") {
+      if (!get(v, name, key, &params->max_map_age_s, err)) return false;
+      if (!(params->max_map_age_s > 0.0)) return fail(err, name, line, key, "must be > 0");
+    } else if (key == "min_redundant_sats") {
+      if (!get(v, name, key, &params->min_redundant_sats, err)) return false;
     } else if (key == "max_delay_m") {
       if (!get(v, name, key, &params->max_delay_m, err)) return false;
     } else if (key == "elevation_mask_deg") {

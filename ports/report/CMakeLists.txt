@@ -1,6 +1,7 @@
 # ports/report: the run driver (dataset -> run folder) and the evaluation report writers.
 add_library(skyray_report STATIC
   run_outputs.cpp
+  run_faults.cpp
   run_driver.cpp
   run_inputs.cpp
   svg_plot.cpp

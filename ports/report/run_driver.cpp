@@ -15,6 +15,7 @@
 #include "ports/io/track_readers.hpp"
 #include "ports/lidar_io/builtin_odometry.hpp"
 #include "ports/lidar_io/sensor_track_readers.hpp"
+#include "ports/report/run_faults.hpp"
 #include "ports/report/run_inputs.hpp"
 #include "ports/report/run_outputs.hpp"
 
@@ -164,10 +165,17 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
     }
   }
   SatsCsvWriter sats;
-  if (!sats.open(opt.out_dir + "/sats.csv")) {
-    *err = opt.out_dir + "/sats.csv: cannot write";
+  EpochsCsvWriter epochs_csv;
+  if (!sats.open(opt.out_dir + "/sats.csv") || !epochs_csv.open(opt.out_dir + "/epochs.csv")) {
+    *err = opt.out_dir + "/sats.csv, epochs.csv: cannot write";
     return false;
   }
+  FaultCounts faults;
+  StreamSpan gnss_span{gnss.file(), false, 0.0, 0.0};
+  std::vector<StreamSpan> spans(2);
+  spans[0].name = cfg.lidar_pcap.empty() ? cfg.lidar_frames : cfg.lidar_pcap;
+  spans[1].name = cfg.xsens.empty() ? cfg.attitude : cfg.xsens;
+  if (!attitude.empty()) spans[1] = StreamSpan{spans[1].name, true, attitude.front().t_s, attitude.back().t_s};
 
   auto epoch = std::make_unique<ObsEpoch>();
   auto out = std::make_unique<EpochOutput>();
@@ -183,14 +191,21 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
       break;
     }
     const double t = epoch->time.to_seconds();
+    if (!gnss_span.set) gnss_span.first_s = t;
+    gnss_span.set = true;
+    gnss_span.last_s = t;
     // Step 1: every LiDAR frame up to the epoch enters the window. The slack
     // is half of frames.csv's 1 ms resolution: a frame whose first firing is
     // stamped from packets a few microseconds after the epoch (a sweep that
     // starts on the epoch) is the same frame a frames.csv row puts at the
     // epoch, and must join the same epoch in both forms of the dataset.
     double frame_t = 0.0;
-    while (lidar.peek(&frame_t) && frame_t <= t + kFrameEpochSlack_s) {
+    while (lidar.peek(&frame_t) && frame_t - opt.lidar_time_offset_s <= t + kFrameEpochSlack_s) {
       if (!lidar.next(&frame_t, &points, &pe)) return fail_with(err, pe);
+      if (!spans[0].set) spans[0].first_s = frame_t;
+      spans[0].set = true;
+      spans[0].last_s = frame_t;
+      frame_t -= opt.lidar_time_offset_s;
       double extrap = 0.0;
       const InsertReport r =
           pipeline->insert_frame(frame_t, Span<const LidarPoint>(points.data(), points.size()), &extrap);
@@ -208,6 +223,8 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
     pipeline->process_epoch(*epoch, view, lab, out.get());
     ++summary->epochs;
     if (out->extrapolation_warning) ++summary->extrapolation_warnings;
+    count_faults(*out, &faults);
+    epochs_csv.write(t, *out);
     for (int i = 0; i < out->n; ++i) {
       const SatClass c = out->sats[i].cls;
       if (c == SatClass::kBelowMask || c == SatClass::kNoEphemeris) continue;
@@ -245,6 +262,26 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
     }
   }
   lidar.collect_warnings(&summary->input_warnings);
+  // Frames after the last epoch were never needed; their times still tell
+  // whether the LiDAR span is shifted against the GNSS span.
+  double frame_t = 0.0;
+  while (lidar.peek(&frame_t)) {
+    if (!spans[0].set) spans[0].first_s = frame_t;
+    spans[0].set = true;
+    spans[0].last_s = frame_t;
+    if (!lidar.skip()) break;
+  }
+  // The spans compare raw stream times; a configured offset is taken off the LiDAR's.
+  if (spans[0].set) {
+    spans[0].first_s -= opt.lidar_time_offset_s;
+    spans[0].last_s -= opt.lidar_time_offset_s;
+  }
+  stream_offset_warnings(gnss_span, spans, opt.stream_offset_tolerance_s, &summary->input_warnings);
+  no_ephemeris_warnings(faults, &summary->input_warnings);
+  summary->epochs_map_stale = faults.map_stale;
+  summary->epochs_track_gap = faults.track_gap;
+  summary->epochs_few_sats = faults.few_sats;
+  for (long long n : faults.no_ephemeris) summary->no_ephemeris += n;
   if (summary->epochs == 0) {
     *err = gnss.file() + ": no observation epochs";
     return false;

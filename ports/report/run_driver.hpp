@@ -21,6 +21,12 @@ struct RunOptions {
   bool methods[4] = {true, true, true, true};  ///< indexed by Method
   std::string nlos_oracle;                     ///< nlos.csv replacing the map's decision; empty = off
   OdometrySource odometry = OdometrySource::kAuto;
+  /// A known clock offset of the LiDAR stream: frame time t is taken as
+  /// t - lidar_time_offset_s (cli.md `--lidar-time-offset-s`) [s].
+  double lidar_time_offset_s = 0.0;
+  /// Start and end of a stream both off the GNSS span by more than this, on the
+  /// same side: warned as a time offset (run_faults.hpp) [s].
+  double stream_offset_tolerance_s = 0.25;
 };
 
 struct RunSummary {
@@ -29,6 +35,10 @@ struct RunSummary {
   int frames_inserted = 0;
   long long sats_classified = 0, nlos = 0, corrected = 0, los_default = 0;
   int extrapolation_warnings = 0;
+  /// Epochs not classified (stale map, gap in attitude/pose) or without
+  /// redundancy (few satellites): EpochFaults, docs/pipeline.md "Faults".
+  int epochs_map_stale = 0, epochs_track_gap = 0, epochs_few_sats = 0;
+  long long no_ephemeris = 0;  ///< satellite-epochs without an ephemeris
   double seconds = 0.0;
   std::size_t map_bytes = 0;
   /// Map capacity use: points dropped because a frame slot or the grid was full

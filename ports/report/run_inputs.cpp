@@ -62,6 +62,17 @@ bool LidarInput::next(double* t_s, std::vector<LidarPoint>* points, ParseError* 
   return read_point_file(frames_[next_++].path, points, err, times);
 }
 
+bool LidarInput::skip() {
+  if (capture_) {
+    double t_s = 0.0;
+    std::vector<LidarPoint> scratch;
+    return capture_->next(&t_s, &scratch);
+  }
+  if (next_ >= frames_.size()) return false;
+  ++next_;
+  return true;
+}
+
 void LidarInput::collect_warnings(std::vector<std::string>* warnings) {
   if (!capture_) return;
   const auto& w = capture_->warnings();

@@ -50,6 +50,9 @@ class LidarInput {
   /// times (may be null): per-point firing time after t_s where the input has
   /// it (PCD `time` field); cleared otherwise (e.g. pcap: not plumbed yet).
   bool next(double* t_s, std::vector<LidarPoint>* points, ParseError* err, std::vector<float>* times = nullptr);
+  /// Passes over the next frame without reading its point file (a capture
+  /// still decodes it). False when there is none.
+  bool skip();
   /// Warnings found while reading (a capture reports damage as it goes).
   void collect_warnings(std::vector<std::string>* warnings);
 

@@ -48,7 +48,11 @@ TEST(PipelineNoAlloc, EpochLoopAllocatesNothing) {
   PipelineSensors sensors;
   sensors.odometry = Span<const TimedPose>(odo.data(), odo.size());
   sensors.attitude = Span<const TimedPose>(att.data(), att.size());
-  for (const PipelineParams& params : {PipelineParams::skyray_mode(), PipelineParams::paper_mode()}) {
+  for (PipelineParams params : {PipelineParams::skyray_mode(), PipelineParams::paper_mode()}) {
+    // One frame per 40 epochs and a two-sample constant track: neither is a
+    // fault here (docs/pipeline.md "Faults"), so every epoch marches rays.
+    params.max_map_age_s = 1e3;
+    params.max_extrapolation_s = 1e3;
     ASSERT_EQ(pipeline->init(params, storage->view(), sensors), Status::kOk);
     long allocations = 0;
     int solved = 0;
