@@ -157,6 +157,12 @@ results() {
       python3 tests/tools/map_bench_table.py build/bench/summary.json
     else
       echo; echo "Map engine table: run \`./skyray.sh bench\` first (no build/bench/summary.json)."
+    fi
+    echo; echo "## Whole pipeline epoch (issue 5), from \`./skyray.sh bench\` (build/bench/bench_pipeline_epoch.json)"; echo
+    if [ -f build/bench/bench_pipeline_epoch.json ]; then
+      python3 tests/tools/pipeline_bench_table.py build/bench/bench_pipeline_epoch.json
+    else
+      echo "Run \`./skyray.sh bench\` first (no build/bench/bench_pipeline_epoch.json)."
     fi; } > docs/performance.md
   log "wrote docs/results.md, docs/performance.md and docs/embedded.md"
 }
