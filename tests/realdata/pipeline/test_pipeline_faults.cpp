@@ -150,6 +150,34 @@ TEST_F(PipelineFaults, NoLidarFor5sLeavesTheMapStaleAndRefusesTheEpochs) {
     if (key.first <= epoch_key(t0_s_ + 5.0)) {
       EXPECT_EQ(cls.at(key), c) << key.second;
     }
+
+  // What refusing avoids: the same epochs classified from the stale map
+  // (max_map_age_s lifted) against the simulator's truth, and the fresh-map
+  // verdicts of the clean drive for the same satellite-epochs. Printed, for
+  // docs/pipeline.md "Faults".
+  ro = options(dir, "run_lidar_gap_stale_allowed");
+  ro.params.max_map_age_s = 1e9;
+  const ports::RunSummary allowed = run(ro);
+  EXPECT_EQ(allowed.epochs_map_stale, 0);
+  std::map<std::pair<long long, std::string>, int> truth;
+  const std::vector<std::string> rows = test::read_lines(clean() + "/truth/nlos.csv");
+  for (std::size_t k = 1; k < rows.size(); ++k) {
+    const std::vector<std::string> w = test::split_csv(rows[k]);
+    truth[{epoch_key(std::strtod(w.at(0).c_str(), nullptr)), w.at(1)}] = std::atoi(w.at(2).c_str());
+  }
+  for (const char* which : {"run_lidar_gap_stale_allowed", "run_clean"}) {
+    long long los = 0, false_alarm = 0, nlos = 0, detected = 0;
+    for (const auto& [key, c] : test::read_classes(root_ + "/" + which)) {
+      const double dt = 1e-3 * static_cast<double>(key.first) - t0_s_;
+      const auto t = truth.find(key);
+      if (dt < 5.5 || dt > 9.5 || t == truth.end() || c == "BELOW_MASK" || c == "NO_EPHEMERIS") continue;
+      const bool flagged = c == "NLOS_CORRECTED" || c == "NLOS_DEWEIGHTED";
+      if (t->second == 1) los += 1, false_alarm += flagged ? 1 : 0;
+      if (t->second == 0) nlos += 1, detected += flagged ? 1 : 0;
+    }
+    std::printf("epochs t0+6..9, %s: detection %lld/%lld, false alarms %lld/%lld\n", which, detected, nlos,
+                false_alarm, los);
+  }
 }
 
 // AHRS gap: attitude rows in (t0 + 4.5, t0 + 8.5) removed. Slerp across the
