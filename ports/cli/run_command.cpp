@@ -141,7 +141,7 @@ int run_run(int argc, char** argv) {
   return 0;
 }
 
-SKYRAY_REGISTER_COMMAND("run", "run <dataset-dir> [--methods all|wls,wls-ne,r-wls,cr-wls] [--odometry file|builtin] [--mode skyray|paper] [--nlos-oracle nlos.csv] [--config params.yaml] --out <run-dir>", run_run);
+SKYRAY_REGISTER_COMMAND("run", "run <dataset-dir> [--methods all|wls,wls-ne,r-wls,cr-wls] [--odometry file|builtin] [--mode skyray|paper] [--nlos-oracle nlos.csv] [--config params.yaml] [--lidar-time-offset-s S] [--prior-offset-m E,N,U] --out <run-dir>", run_run);
 
 }  // namespace skyray::cli
 #endif

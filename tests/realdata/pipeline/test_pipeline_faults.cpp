@@ -7,6 +7,7 @@
 // the simulator's GNSS uses the broadcast ephemerides of ../shared/data.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -111,6 +112,20 @@ TEST_F(PipelineFaults, ClassesBarelyMoveWithAPrior100mOff) {
                 std::sqrt(o.enu_m[0] * o.enu_m[0] + o.enu_m[1] * o.enu_m[1] + o.enu_m[2] * o.enu_m[2]), o.name,
                 100.0 * same, n);
     EXPECT_GT(n, 300);
+    // Azimuth/elevation move by < 0.0003 deg: sats.csv (0.01 deg) shows at most one rounding step.
+    const std::vector<std::string> a = test::read_lines(root_ + "/run_clean/sats.csv"),
+                                   b = test::read_lines(ro.out_dir + "/sats.csv");
+    ASSERT_EQ(a.size(), b.size());
+    double max_step_deg = 0.0;
+    for (std::size_t k = 1; k < a.size(); ++k) {
+      const std::vector<std::string> x = test::split_csv(a[k]), y = test::split_csv(b[k]);
+      ASSERT_EQ(x.at(1), y.at(1));
+      if (x.at(3).empty()) continue;
+      const double daz = std::fabs(std::strtod(x[2].c_str(), nullptr) - std::strtod(y[2].c_str(), nullptr));
+      max_step_deg = std::max({max_step_deg, std::min(daz, 360.0 - daz),
+                               std::fabs(std::strtod(x[3].c_str(), nullptr) - std::strtod(y[3].c_str(), nullptr))});
+    }
+    EXPECT_LE(max_step_deg, 0.0100001);
     // A 0.0003 deg turn changes the march only for a ray grazing a voxel
     // corner (classes are sensitive to mm-level changes, docs/pipeline.md);
     // at most 1 in 100 may flip.
