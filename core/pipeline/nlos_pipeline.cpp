@@ -79,8 +79,8 @@ void NlosPipeline::classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx
   rin.q_map_lidar = odo.q;
   rin.t_map_lidar_m = odo.t_m;
   const Result<RayFrame> frame = make_ray_frame(rin);
-  const bool have_frame = att.status == Status::kOk && odo.status == Status::kOk && frame.ok();
-  if (!have_frame) out->status = frame.ok() ? Status::kNotFound : frame.status();
+  const bool have_ray_frame = att.status == Status::kOk && odo.status == Status::kOk && frame.ok();
+  if (!have_ray_frame) out->status = frame.ok() ? Status::kNotFound : frame.status();
   // Refusals (docs/pipeline.md "Faults"): a verdict from a map that no longer
   // follows the vehicle, or from a ray frame guessed across a sensor gap, is
   // evidence of nothing; LOS_DEFAULT leaves the satellite at its WLS weight.
@@ -88,9 +88,9 @@ void NlosPipeline::classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx
   out->pose_nearest_s = odo.nearest_sample_s;
   out->map_age_s = have_frame_ ? t_s - newest_frame_t_s_ : -1.0;
   out->faults.map_stale = !have_frame_ || out->map_age_s > params_.max_map_age_s;
-  out->faults.track_gap = have_frame && (att.nearest_sample_s > params_.max_extrapolation_s ||
-                                         odo.nearest_sample_s > params_.max_extrapolation_s);
-  const bool can_march = have_frame && !out->faults.map_stale && !out->faults.track_gap;
+  out->faults.track_gap = have_ray_frame && (att.nearest_sample_s > params_.max_extrapolation_s ||
+                                             odo.nearest_sample_s > params_.max_extrapolation_s);
+  const bool can_march = have_ray_frame && !out->faults.map_stale && !out->faults.track_gap;
 
   const Geodetic origin = ecef_to_geodetic(approx_ecef_m);
   const RayMarcher marcher(map_);

@@ -66,6 +66,21 @@ TEST(PoseInterpolation, HintGivesTheSameAnswerOnMonotoneQueries) {
   }
 }
 
+// A hole inside the track is no extrapolation, but a query in it is as far
+// from any measurement: nearest_sample_s says how far (docs/pipeline.md "Faults").
+TEST(PoseInterpolation, NearestSampleDistanceSeesGapsInsideTheTrack) {
+  const auto track = two_poses();  // samples at 100 s and 102 s
+  const Span<const TimedPose> s(track.data(), track.size());
+  const InterpolatedPose mid = interpolate_pose(s, 101.0);
+  EXPECT_EQ(mid.extrapolated_s, 0.0);
+  EXPECT_NEAR(mid.nearest_sample_s, 1.0, 1e-12);
+  EXPECT_NEAR(interpolate_pose(s, 101.75).nearest_sample_s, 0.25, 1e-12);
+  EXPECT_NEAR(interpolate_pose(s, 100.1).nearest_sample_s, 0.1, 1e-12);
+  EXPECT_NEAR(interpolate_pose(s, 99.5).nearest_sample_s, 0.5, 1e-12);   // before: = extrapolated_s
+  EXPECT_NEAR(interpolate_pose(s, 103.0).nearest_sample_s, 1.0, 1e-12);  // after
+  EXPECT_EQ(interpolate_pose(s, 102.0).nearest_sample_s, 0.0);
+}
+
 TEST(PoseInterpolation, EmptyTrackIsNotFound) {
   EXPECT_EQ(interpolate_pose(Span<const TimedPose>(), 1.0).status, Status::kNotFound);
 }
