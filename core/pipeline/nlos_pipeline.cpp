@@ -32,9 +32,11 @@ void NlosPipeline::set_tracks(Span<const TimedPose> odometry, Span<const TimedPo
 InsertReport NlosPipeline::insert_frame(double t_s, Span<const LidarPoint> points, double* extrapolated_s) {
   const InterpolatedPose pose = interpolate_pose(sensors_.odometry, t_s, &odo_hint_);
   if (extrapolated_s != nullptr) *extrapolated_s = pose.extrapolated_s;
-  if (pose.status != Status::kOk) {
+  // A sweep placed with a pose guessed across an odometry gap would sit in the
+  // window, wrongly, for N_sw frames: refused like a sweep without any pose.
+  if (pose.status != Status::kOk || pose.nearest_sample_s > params_.max_extrapolation_s) {
     InsertReport r;
-    r.status = pose.status;
+    r.status = pose.status != Status::kOk ? pose.status : Status::kNotFound;
     return r;
   }
   LidarFrameInput in;

@@ -87,6 +87,8 @@ class NlosPipeline {
 
   /// One LiDAR sweep taken at t_s (points in L). Its pose is interpolated from
   /// the odometry track; extrapolated_s (may be null) reports the distance outside it.
+  /// A sweep farther than max_extrapolation_s from every pose sample is not
+  /// inserted (status kNotFound).
   InsertReport insert_frame(double t_s, Span<const LidarPoint> points, double* extrapolated_s = nullptr);
 
   /// Classifies the epoch's satellites and solves the four methods. `oracle`

@@ -132,6 +132,9 @@ int run_run(int argc, char** argv) {
   if (s.epochs_track_gap > 0)
     std::fprintf(stderr, "skyray run: warning: %d epochs not classified: attitude or pose more than %.2f s from any sample\n",
                  s.epochs_track_gap, opt.params.max_extrapolation_s);
+  if (s.frames_without_pose > 0)
+    std::fprintf(stderr, "skyray run: warning: %d LiDAR frames not inserted: more than %.2f s from any odometry pose\n",
+                 s.frames_without_pose, opt.params.max_extrapolation_s);
   if (s.epochs_few_sats > 0)
     std::fprintf(stderr, "skyray run: warning: %d epochs with fewer than %d usable satellites (no redundancy)\n",
                  s.epochs_few_sats, opt.params.min_redundant_sats);

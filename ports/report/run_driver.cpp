@@ -210,6 +210,7 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
       const InsertReport r =
           pipeline->insert_frame(frame_t, Span<const LidarPoint>(points.data(), points.size()), &extrap);
       if (r.status == Status::kOk || r.status == Status::kCapacityExceeded) ++summary->frames_inserted;
+      else if (r.status == Status::kNotFound) ++summary->frames_without_pose;
       const VoxelGrid& grid = pipeline->map().grid();
       summary->peak_voxels = std::max(summary->peak_voxels, grid.stats().occupied_voxels);
       summary->peak_bricks = std::max(summary->peak_bricks, grid.occupied_bricks());

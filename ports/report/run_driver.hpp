@@ -39,6 +39,7 @@ struct RunSummary {
   /// redundancy (few satellites): EpochFaults, docs/pipeline.md "Faults".
   int epochs_map_stale = 0, epochs_track_gap = 0, epochs_few_sats = 0;
   long long no_ephemeris = 0;  ///< satellite-epochs without an ephemeris
+  int frames_without_pose = 0;  ///< sweeps refused: farther than max_extrapolation_s from any odometry pose
   double seconds = 0.0;
   std::size_t map_bytes = 0;
   /// Map capacity use: points dropped because a frame slot or the grid was full

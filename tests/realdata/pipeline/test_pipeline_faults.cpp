@@ -222,6 +222,34 @@ TEST_F(PipelineFaults, AhrsGapRefusesTheEpochsItCovers) {
   }
 }
 
+// Odometry gap: poses.tum rows in (t0 + 12.45, t0 + 15.55) removed (samples
+// 12.5 ... 15.5 s). Sweeps 12.6 ... 15.4 lie >= 0.2 s from any pose and are
+// not inserted (12.5 and 15.5 are 0.1 s from a neighbour: at the limit, either
+// way); epochs t0 + 13, 14, 15 are >= 0.5 s from a pose: not classified.
+TEST_F(PipelineFaults, OdometryGapRefusesItsSweepsAndEpochs) {
+  const std::string dir = root_ + "/odom_gap";
+  test::make_variant(clean(), dir, [&](std::vector<std::string>* yaml) {
+    test::point_yaml_at(yaml, clean() + "/odom/poses.tum", dir + "/poses.tum");
+  });
+  std::vector<std::string> kept;
+  for (const std::string& l : test::read_lines(clean() + "/odom/poses.tum")) {
+    const double t = std::strtod(l.c_str(), nullptr);
+    if (!(t > t0_s_ + 12.45 && t < t0_s_ + 15.55)) kept.push_back(l);
+  }
+  test::write_lines(dir + "/poses.tum", kept);
+  ports::RunOptions ro = options(dir, "run_odom_gap");
+  const ports::RunSummary rs = run(ro);
+  EXPECT_GE(rs.frames_without_pose, 29);
+  EXPECT_LE(rs.frames_without_pose, 31);
+  EXPECT_EQ(rs.frames_inserted + rs.frames_without_pose, 200);
+  std::printf("odometry gap: %d sweeps refused, %d inserted\n", rs.frames_without_pose, rs.frames_inserted);
+  EXPECT_EQ(rs.epochs_track_gap, 3);
+  for (const test::EpochRow& e : test::read_epochs(ro.out_dir)) {
+    const double dt = e.t_s - t0_s_;
+    EXPECT_EQ(e.has("track_gap"), dt > 12.9 && dt < 15.1) << dt;
+  }
+}
+
 // An epoch cut to 4 satellites (the RINEX epoch line's count and the rows
 // after the 4th removed): flagged few_sats; the next epoch solves as before.
 TEST_F(PipelineFaults, EpochWithFourSatellitesIsFlagged) {
