@@ -57,6 +57,11 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
       if (!get(v, name, key, &params->los_residual_limit_m, err)) return false;
     } else if (key == "validate_corrections") {
       if (!get(v, name, key, &params->validate_corrections, err)) return false;
+    } else if (key == "max_map_age_s") {
+      if (!get(v, name, key, &params->max_map_age_s, err)) return false;
+      if (!(params->max_map_age_s > 0.0)) return fail(err, name, line, key, "must be > 0");
+    } else if (key == "min_redundant_sats") {
+      if (!get(v, name, key, &params->min_redundant_sats, err)) return false;
     } else if (key == "max_delay_m") {
       if (!get(v, name, key, &params->max_delay_m, err)) return false;
     } else if (key == "elevation_mask_deg") {
