@@ -210,7 +210,10 @@ void NlosPipeline::validate_corrections(const ObsEpoch& epoch, const NavView& na
   }
   // The one-sided residual test (NLOS only lengthens a range) needs redundancy:
   // with few satellites one bad range drags the fix and every residual is large.
-  if (params_.los_residual_limit_m > 0.0 && cr.n_used >= static_cast<int>(params_.los_residual_min_used)) {
+  // It complements the map's LOS verdicts; an epoch the map could not classify
+  // (stale map, track gap: every satellite LOS by default) stays plain WLS.
+  const bool refused = out->faults.map_stale || out->faults.track_gap;
+  if (params_.los_residual_limit_m > 0.0 && !refused && cr.n_used >= static_cast<int>(params_.los_residual_min_used)) {
     for (std::size_t i = 0; i < n; ++i) {
       SatVerdict& v = out->sats[i];
       if ((v.cls != SatClass::kLos && v.cls != SatClass::kLosDefault) || cr.sats[i].use != SatUse::kUsed) continue;

@@ -62,19 +62,21 @@ def main():
     ap.add_argument("--work", default=None)
     ap.add_argument("--out", default="-")
     ap.add_argument("--keep-datasets", action="store_true")
+    ap.add_argument("--modes", default="skyray,paper,oracle")
     a = ap.parse_args()
+    modes = [m for m in MODES if m[0] in a.modes.split(",")]
     sky = os.path.abspath(os.path.join(a.build, "skyray"))
     work = os.path.abspath(a.work or os.path.join(a.build, "pipeline_eval"))
     os.makedirs(work, exist_ok=True)
     lines = []
     for preset in a.presets.split(","):
-        per = {m: [] for m, _ in MODES}
+        per = {m: [] for m, _ in modes}
         rows = []
         for seed in a.seeds.split(","):
             ds = os.path.join(work, f"{preset}-s{seed}-{a.duration_s}s")
             if not os.path.exists(os.path.join(ds, "dataset.yaml")):
                 run([sky, "sim", preset, "--seed", seed, "--duration-s", str(a.duration_s), "--out", ds], ds + ".sim.log")
-            for mode, extra in MODES:
+            for mode, extra in modes:
                 if extra is None:
                     extra = ["--nlos-oracle", os.path.join(ds, "truth", "nlos.csv")]
                 rep = evaluate(sky, ds, os.path.join(work, f"{preset}-s{seed}-{a.duration_s}s-{mode}"), extra)
@@ -106,7 +108,7 @@ def main():
         lines.append("| run | CR/WLS mean | CR/WLS median | 0-30° | 30-60° | 60-90° | gain vs oracle gain |")
         lines.append("|---|---:|---:|---|---|---|---:|")
         gain = {}
-        for mode, _ in MODES:
+        for mode, _ in modes:
             reps = per[mode]
             wm = sum(r["methods"]["wls"]["mean_2d_m"] for r in reps) / len(reps)
             cm = sum(r["methods"]["cr-wls"]["mean_2d_m"] for r in reps) / len(reps)
@@ -122,9 +124,9 @@ def main():
             rel = "-" if mode == "oracle" else None
             lines.append(f"| {mode} | {cm / wm:.3f} | {cmed / wmed:.3f} | {cells[0]} | {cells[1]} | {cells[2]} | "
                          f"{{rel_{mode}}} |")
-        og = gain["oracle"]
-        lines = [l.replace("{rel_skyray}", f"{gain['skyray'] / og:.2f}" if og > 0 else "-")
-                 .replace("{rel_paper}", f"{gain['paper'] / og:.2f}" if og > 0 else "-")
+        og = gain.get("oracle", 0.0)
+        lines = [l.replace("{rel_skyray}", f"{gain.get('skyray', 0.0) / og:.2f}" if og > 0 else "-")
+                 .replace("{rel_paper}", f"{gain.get('paper', 0.0) / og:.2f}" if og > 0 else "-")
                  .replace("{rel_oracle}", "1.00" if og > 0 else "-") for l in lines]
         lines.append("")
     text = "\n".join(lines) + "\n"
