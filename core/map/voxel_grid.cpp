@@ -222,13 +222,21 @@ Status VoxelGrid::remove(const VoxelKey& k, std::uint32_t n, const std::int32_t 
   return Status::kOk;
 }
 
-bool VoxelGrid::carve(const VoxelKey& k, std::uint32_t seq) {
-  if (!brick_occupied(k)) return false;
+VoxelSlot* VoxelGrid::occupied_slot(const VoxelKey& k, BrickSlot** brick) {
+  if (!brick_occupied(k)) return nullptr;
   BrickSlot* b = brick_of_voxel(k);
-  if (b == nullptr || !brick_has(*b, k)) return false;
+  if (b == nullptr || !brick_has(*b, k)) return nullptr;
   const std::int64_t i = find_index(pack_voxel_key(k));
-  if (i < 0) return false;
-  VoxelSlot& s = slots_[static_cast<std::size_t>(i)];
+  if (i < 0) return nullptr;
+  *brick = b;
+  return &slots_[static_cast<std::size_t>(i)];
+}
+
+bool VoxelGrid::carve(const VoxelKey& k, std::uint32_t seq) {
+  BrickSlot* b = nullptr;
+  VoxelSlot* slot = occupied_slot(k, &b);
+  if (slot == nullptr) return false;
+  VoxelSlot& s = *slot;
   if (s.hit_seq != seq && seq > s.free_seq) {
     s.free_seq = seq;
     set_nibble(b, k, 0);
@@ -238,12 +246,10 @@ bool VoxelGrid::carve(const VoxelKey& k, std::uint32_t seq) {
 
 bool VoxelGrid::retire_transient(const VoxelKey& k, std::uint32_t frame_seq, std::uint32_t max_span_frames,
                                  std::uint32_t now_seq) {
-  if (!brick_occupied(k)) return false;
-  BrickSlot* b = brick_of_voxel(k);
-  if (b == nullptr || !brick_has(*b, k)) return false;
-  const std::int64_t i = find_index(pack_voxel_key(k));
-  if (i < 0) return false;
-  VoxelSlot& s = slots_[static_cast<std::size_t>(i)];
+  BrickSlot* b = nullptr;
+  VoxelSlot* slot = occupied_slot(k, &b);
+  if (slot == nullptr) return false;
+  VoxelSlot& s = *slot;
   if (s.free_seq != 0 || s.hit_seq != frame_seq || s.hit_seq - s.first_seq >= max_span_frames) return false;
   s.free_seq = now_seq;
   s.first_seq = kRetiredTransientSeq;

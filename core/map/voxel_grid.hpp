@@ -159,6 +159,8 @@ class VoxelGrid {
  private:
   std::uint32_t home(std::uint64_t w) const { return static_cast<std::uint32_t>(hash_voxel_word(w)) & mask_; }
   std::int64_t find_index(std::uint64_t w) const;
+  /// The slot of occupied voxel k and its brick, or nullptr.
+  VoxelSlot* occupied_slot(const VoxelKey& k, BrickSlot** brick);
   void erase_at(std::uint32_t i);
   BrickSlot* brick_for_insert(const VoxelKey& k);
   /// The brick of an occupied voxel, through a one-entry cache (insert, evict

@@ -250,30 +250,13 @@ bool write_report(const EvalResult& r, const std::string& dir, std::string* err)
                   m.availability, k + 1 < r.methods.size() ? "," : "");
     js += b;
   }
-  js += "  },\n  \"nlos_detection\": [\n";
-  md += "\n## NLOS detection by elevation (against nlos.csv)\n\n"
-        "| elevation | true NLOS | detected | detection rate | true LOS | false alarms | false-alarm rate |\n"
-        "|---|---:|---:|---:|---:|---:|---:|\n";
-  for (int k = 0; k < 3; ++k) {
-    const ElevationBinScore& e = r.bins[k];
-    std::snprintf(b, sizeof b, "| %.0f-%.0f deg | %lld | %lld | %.1f %% | %lld | %lld | %.1f %% |\n", e.lo_deg, e.hi_deg,
-                  e.true_nlos, e.detected, 100.0 * e.detection_rate(), e.true_los, e.false_alarms,
-                  100.0 * e.false_alarm_rate());
-    md += b;
-    std::snprintf(b, sizeof b,
-                  "    {\"lo_deg\": %.0f, \"hi_deg\": %.0f, \"true_nlos\": %lld, \"detected\": %lld, \"detection_rate\": %.4f, "
-                  "\"true_los\": %lld, \"false_alarms\": %lld, \"false_alarm_rate\": %.4f}%s\n",
-                  e.lo_deg, e.hi_deg, e.true_nlos, e.detected, e.detection_rate(), e.true_los, e.false_alarms,
-                  e.false_alarm_rate(), k < 2 ? "," : "");
-    js += b;
-  }
-  js += "  ],\n  \"nlos_detection_map\": [\n";
-  if (r.has_map_bins) {
-    md += "\nBy the LiDAR map alone (the CR-WLS residual test's extra de-weightings counted as LOS):\n\n"
-          "| elevation | true NLOS | detected | detection rate | true LOS | false alarms | false-alarm rate |\n"
-          "|---|---:|---:|---:|---:|---:|---:|\n";
+  const char* table_head =
+      "| elevation | true NLOS | detected | detection rate | true LOS | false alarms | false-alarm rate |\n"
+      "|---|---:|---:|---:|---:|---:|---:|\n";
+  // One markdown table and one JSON array of the three elevation bins.
+  const auto add_bins = [&](const ElevationBinScore* bins) {
     for (int k = 0; k < 3; ++k) {
-      const ElevationBinScore& e = r.map_bins[k];
+      const ElevationBinScore& e = bins[k];
       std::snprintf(b, sizeof b, "| %.0f-%.0f deg | %lld | %lld | %.1f %% | %lld | %lld | %.1f %% |\n", e.lo_deg,
                     e.hi_deg, e.true_nlos, e.detected, 100.0 * e.detection_rate(), e.true_los, e.false_alarms,
                     100.0 * e.false_alarm_rate());
@@ -285,6 +268,15 @@ bool write_report(const EvalResult& r, const std::string& dir, std::string* err)
                     e.false_alarm_rate(), k < 2 ? "," : "");
       js += b;
     }
+  };
+  js += "  },\n  \"nlos_detection\": [\n";
+  md += std::string("\n## NLOS detection by elevation (against nlos.csv)\n\n") + table_head;
+  add_bins(r.bins);
+  js += "  ],\n  \"nlos_detection_map\": [\n";
+  if (r.has_map_bins) {
+    md += std::string("\nBy the LiDAR map alone (the CR-WLS residual test's extra de-weightings counted as LOS):\n\n") +
+          table_head;
+    add_bins(r.map_bins);
   }
   std::snprintf(b, sizeof b,
                 "\nSatellite-epochs matched to a truth label: %lld.\n\n## NLOS delay (NLOS_CORRECTED vs true reflected delay)\n\n"
