@@ -91,16 +91,29 @@ TEST_F(PipelineSimE2e, CrWlsBeatsWlsAndLowSatellitesAreDetected) {
   ASSERT_NE(cr, nullptr);
   EXPECT_GT(wls->with_truth, 40);
   EXPECT_EQ(cr->with_truth, wls->with_truth);  // same epochs solved: the comparison is fair
-  EXPECT_LT(cr->mean_m, wls->mean_m);
   std::printf("cr-wls / wls mean 2D error ratio (skyray): %.3f\n", cr->mean_m / wls->mean_m);
+  // Issue 5's medium target (0.85); this drive gives 0.71 (2.46 vs 3.48 m).
+  EXPECT_LT(cr->mean_m, 0.85 * wls->mean_m);
   EXPECT_GT(sky.bins[0].true_nlos, 50);
-  EXPECT_GT(sky.bins[0].detection_rate(), 0.60);
+  // The map's own verdicts (the residual test's de-weightings count as LOS):
+  // 63.3/54.1/9.5 % detected, 17.6/15.1/3.5 % false alarms on this drive. The
+  // bounds guard the transient-return rule (without it: 38-58 % false alarms).
+  ASSERT_TRUE(sky.has_map_bins);
+  EXPECT_GT(sky.map_bins[0].detection_rate(), 0.60);
+  EXPECT_LT(sky.map_bins[0].false_alarm_rate(), 0.25);
+  EXPECT_LT(sky.map_bins[1].false_alarm_rate(), 0.22);
+  EXPECT_LT(sky.map_bins[2].false_alarm_rate(), 0.06);
   // Where a reflector was found, the delay must match the simulator's path geometry.
   EXPECT_GT(sky.delay_pairs, 30);
-  EXPECT_LT(sky.delay_abs_err_median_m, 2.0);
+  EXPECT_LT(sky.delay_abs_err_median_m, 1.0);
 
   const ports::EvalResult paper = run_and_eval("paper", PipelineParams::paper_mode());
   ASSERT_EQ(paper.methods.size(), 4u);
+  // skyray mode beats the paper's rules as written on accuracy and false alarms.
+  const ports::MethodScore* cr_paper = find(paper, "cr-wls");
+  ASSERT_NE(cr_paper, nullptr);
+  EXPECT_LT(cr->mean_m, cr_paper->mean_m);
+  for (int b = 0; b < 3; ++b) EXPECT_LT(sky.map_bins[b].false_alarm_rate(), paper.bins[b].false_alarm_rate());
   const ports::EvalResult oracle = run_and_eval("oracle", PipelineParams::skyray_mode(), root_ + "/data/truth/nlos.csv");
   // With the truth labels the detection is perfect by construction and no LOS is flagged.
   for (const auto& b : oracle.bins) {
