@@ -43,7 +43,7 @@ def pct(x):
 def pooled_bins(reports):
     bins = {}
     for rep in reports:
-        for b in rep["nlos_detection"]:
+        for b in rep.get("nlos_detection_map") or rep["nlos_detection"]:
             k = (b["lo_deg"], b["hi_deg"])
             acc = bins.setdefault(k, [0, 0, 0, 0])
             acc[0] += b["true_nlos"]
@@ -83,7 +83,10 @@ def main():
                 per[mode].append(rep)
                 m = rep["methods"]
                 w, c = m["wls"], m["cr-wls"]
-                bins = {(b["lo_deg"], b["hi_deg"]): b for b in rep["nlos_detection"]}
+                total = {(b["lo_deg"], b["hi_deg"]): b for b in rep["nlos_detection"]}
+                # The map's own verdicts when the run marked residual-test de-weightings.
+                bins = {(b["lo_deg"], b["hi_deg"]): b for b in (rep.get("nlos_detection_map") or rep["nlos_detection"])}
+                tdet = lambda lo, hi: total[(lo, hi)]["detection_rate"] if total[(lo, hi)]["true_nlos"] else None
                 det = lambda lo, hi: bins[(lo, hi)]["detection_rate"] if bins[(lo, hi)]["true_nlos"] else None
                 far = lambda lo, hi: bins[(lo, hi)]["false_alarm_rate"] if bins[(lo, hi)]["true_los"] else None
                 rows.append(
@@ -91,19 +94,20 @@ def main():
                     f"{c['mean_2d_m'] / w['mean_2d_m']:.3f} | {w['median_2d_m']:.2f} | {c['median_2d_m']:.2f} | "
                     f"{c['median_2d_m'] / w['median_2d_m']:.3f} | {pct(c['availability'])} | "
                     f"{pct(det(0, 30))} / {pct(far(0, 30))} | {pct(det(30, 60))} / {pct(far(30, 60))} | "
-                    f"{pct(det(60, 90))} / {pct(far(60, 90))} | {rep['delay']['pairs']} | "
+                    f"{pct(det(60, 90))} / {pct(far(60, 90))} | "
+                    f"{pct(tdet(0, 30))}, {pct(tdet(30, 60))}, {pct(tdet(60, 90))} | {rep['delay']['pairs']} | "
                     f"{rep['delay']['median_abs_error_m']:.2f} |")
             if not a.keep_datasets:
                 shutil.rmtree(ds, ignore_errors=True)
         lines.append(f"### `{preset}`, {a.duration_s} s, seeds {a.seeds}")
         lines.append("")
         lines.append("| seed | run | WLS mean | R-WLS mean | CR-WLS mean | CR/WLS | WLS median | CR-WLS median | "
-                     "CR/WLS median | avail. | det. / FA 0-30° | det. / FA 30-60° | det. / FA 60-90° | "
-                     "delay pairs | median abs delay err [m] |")
-        lines.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|---:|---:|")
+                     "CR/WLS median | avail. | map det. / FA 0-30° | map det. / FA 30-60° | map det. / FA 60-90° | "
+                     "det. with residual test | delay pairs | median abs delay err [m] |")
+        lines.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|---|---:|---:|")
         lines += rows
         lines.append("")
-        lines.append("Pooled over the seeds (detection / false alarm per elevation bin; CR-WLS / WLS mean of the per-seed means):")
+        lines.append("Pooled over the seeds (the map's detection / false alarm per elevation bin; CR-WLS / WLS mean of the per-seed means):")
         lines.append("")
         lines.append("| run | CR/WLS mean | CR/WLS median | 0-30° | 30-60° | 60-90° | gain vs oracle gain |")
         lines.append("|---|---:|---:|---|---|---|---:|")
