@@ -68,13 +68,15 @@ run_tests() {
   fi
   # The simulated end-to-end drive (600 LiDAR frames) and the fault drives (9 runs of 200
   # frames) take minutes under ASan Debug; they run in the normal build above, their parts
-  # (sim, map, pipeline unit tests) run here.
+  # (sim, map, pipeline unit tests) run here. So do the raw-stream drives (StreamsE2e, ~4 min
+  # each under ASan as each simulates its own drive): their decoders run here in the hal unit
+  # tests and the fuzzers below.
   log "sanitizer build (ASan+UBSan) of the tests (build/_asan)"
   configure_build build/_asan -DCMAKE_BUILD_TYPE=Debug -DSKYRAY_SANITIZE=ON -DSKYRAY_BENCH=OFF
   if ((have_data)); then
-    ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build/_asan --output-on-failure -j "$JOBS" -LE slow -E 'ecu_firmware|PipelineSimE2e|PipelineFaults'
+    ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build/_asan --output-on-failure -j "$JOBS" -LE slow -E 'ecu_firmware|PipelineSimE2e|PipelineFaults|StreamsE2e'
   else
-    ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build/_asan --output-on-failure -j "$JOBS" -LE 'slow|realdata' -E 'ecu_firmware|PipelineSimE2e|PipelineFaults'
+    ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build/_asan --output-on-failure -j "$JOBS" -LE 'slow|realdata' -E 'ecu_firmware|PipelineSimE2e|PipelineFaults|StreamsE2e'
   fi
   log "ECU targets: Cortex-M7 bare metal (build/_m7) and aarch64 Linux (build/_a64, tests under qemu-aarch64)"
   configure_build build/_m7 -DCMAKE_TOOLCHAIN_FILE="$ROOT/toolchains/arm-none-eabi-cortex-m7.cmake" \
