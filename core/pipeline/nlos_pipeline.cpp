@@ -166,11 +166,7 @@ Status NlosPipeline::process_epoch(const ObsEpoch& epoch, const NavView& nav, Sp
     }
   }
   out->faults.few_sats = out->n_usable < params_.min_redundant_sats;
-  for (int m = 1; m < kNumMethods; ++m) {
-    for (std::size_t i = 0; i < n; ++i)
-      adjust_[i] = method_adjust(static_cast<Method>(m), out->sats[i].cls, out->sats[i].delay_m, params_.k_w);
-    solvers_[m].solve(epoch, nav, Span<const MeasurementAdjust>(adjust_, n), &out->sol[m]);
-  }
+  for (int m = 1; m < kNumMethods; ++m) solve_method(static_cast<Method>(m), epoch, nav, out);
   if (params_.validate_corrections) validate_corrections(epoch, nav, out);
   for (int m = 0; m < kNumMethods; ++m)
     for (std::size_t i = 0; i < n; ++i)
@@ -224,10 +220,14 @@ void NlosPipeline::validate_corrections(const ObsEpoch& epoch, const NavView& na
       }
     }
   }
-  if (!changed) return;
-  for (std::size_t i = 0; i < n; ++i)
-    adjust_[i] = method_adjust(Method::kCrWls, out->sats[i].cls, out->sats[i].delay_m, params_.k_w);
-  solvers_[static_cast<int>(Method::kCrWls)].solve(epoch, nav, Span<const MeasurementAdjust>(adjust_, n), &cr);
+  if (changed) solve_method(Method::kCrWls, epoch, nav, out);
+}
+
+void NlosPipeline::solve_method(Method m, const ObsEpoch& epoch, const NavView& nav, EpochOutput* out) {
+  const std::size_t n = static_cast<std::size_t>(out->n);
+  for (std::size_t i = 0; i < n; ++i) adjust_[i] = method_adjust(m, out->sats[i].cls, out->sats[i].delay_m, params_.k_w);
+  const int k = static_cast<int>(m);
+  solvers_[k].solve(epoch, nav, Span<const MeasurementAdjust>(adjust_, n), &out->sol[k]);
 }
 
 }  // namespace skyray

@@ -104,6 +104,8 @@ class NlosPipeline {
   void classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx_ecef_m, Span<const OracleLabel> oracle,
                 EpochOutput* out);
   void validate_corrections(const ObsEpoch& epoch, const NavView& nav, EpochOutput* out);
+  /// Adjusts every measurement for method m from the current classes and solves it.
+  void solve_method(Method m, const ObsEpoch& epoch, const NavView& nav, EpochOutput* out);
 
   PipelineParams params_;
   PipelineSensors sensors_;
