@@ -88,7 +88,14 @@ struct MapParams {
   /// A reflector's leg toward the satellite may cross never-observed space above an
   /// occupied column (the usual case over the facade across a canyon); false: it must be LOS.
   bool clearance_accepts_unobserved = false;
-  std::uint32_t unobserved_column_depth = 8;  ///< look this many voxels down for the column top [-]
+  std::uint32_t unobserved_column_depth = 16;  ///< look this many voxels down for the column top [-]
+  /// A return whose point, raised by fov_top_margin_voxels, still lies inside the
+  /// frame's vertical field of view (below its highest beam) marks its voxel's
+  /// top as observed: the beams above it passed over the voxel (or returned from
+  /// behind it), so a column ending there really ends there (b). Without it only
+  /// the carving subsample marks tops, and most roof edges stay "unobserved".
+  bool fov_marks_observed_top = true;
+  double fov_top_margin_voxels = 0.5;  ///< how far above the point the field of view must reach [voxels]
 
   /// The paper's method literally: every improvement off.
   static MapParams paper() {

@@ -148,6 +148,19 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
   const double ds_inv = params_.downsample_m > 0.0 ? 1.0 / params_.downsample_m : 0.0;
   group_.reset();
   if (has_downsample_) downsample_.reset();
+  // (b) Field-of-view test: the frame's highest beam elevation (as tan), and the
+  // map's up direction in the sensor frame, to raise a point by the margin.
+  const bool fov_mark = params_.unobserved_outcome && params_.fov_marks_observed_top;
+  double fov_tan_max = -1e300;
+  if (fov_mark) {
+    const auto upd = [&fov_tan_max](const LidarPoint& lp) {
+      const double rh = std::sqrt(double{lp.x_m} * lp.x_m + double{lp.y_m} * lp.y_m);
+      if (rh > 1e-3 && std::isfinite(rh) && std::isfinite(lp.z_m)) fov_tan_max = std::fmax(fov_tan_max, lp.z_m / rh);
+    };
+    for (const LidarPoint& lp : in.points) upd(lp);
+    for (const LidarPoint& lp : in.no_return_dirs) upd(lp);
+  }
+  const Eigen::Vector3d raise_s = r.transpose().col(2) * (params_.fov_top_margin_voxels * params_.voxel_size_m);
 
   for (const LidarPoint& lp : in.points) {
     const double x = lp.x_m, y = lp.y_m, z = lp.z_m;
@@ -171,7 +184,14 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
     VoxelKey k;
     std::int32_t off[3];
     locate_stored(rec.origin_m, pp, inv_voxel_, params_.voxel_size_m, &k, off);  // exactly what evict will compute
-    group_.add(pack_voxel_key(k), off);
+    ScratchEntry* ge = group_.add(pack_voxel_key(k), off);
+    if (fov_mark && ge != nullptr) {
+      const double ux = x + raise_s.x(), uy = y + raise_s.y(), uz = z + raise_s.z();
+      const double rh = std::sqrt(ux * ux + uy * uy);
+      // bit 1: a point with field of view above it; bit 2: a point at the top
+      // beam's edge, i.e. this frame did not see above the voxel.
+      ge->flags |= (rh > 1e-3 && uz < fov_tan_max * rh) ? 2u : 4u;
+    }
     out[rec.point_count++] = pp;
   }
 
@@ -182,6 +202,13 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
     if (grid_.add(unpack_voxel_key(e.key), e.count, e.sum_cm, seq) != Status::kOk) {
       e.flags |= 1u;
       rep.refused_by_grid += e.count;
+    } else if ((e.flags & 6u) == 2u) {
+      // Observed above only if this frame saw no point right above it either
+      // (else the column goes on, and that voxel may later be retired as a
+      // transient return when the field of view's edge has moved past it).
+      VoxelKey up = unpack_voxel_key(e.key);
+      ++up.z;
+      if (group_.find(pack_voxel_key(up)) == nullptr) grid_.mark_above_free(unpack_voxel_key(e.key), seq);
     }
   }
   if (rep.refused_by_grid > 0) {

@@ -26,8 +26,13 @@ void SatsCsvWriter::write(double t_s, const EpochOutput& out, Method m) {
     std::fprintf(f_, "%.1f,%s,", v.cn0_dbhz, sat_class_name(v.cls));
     if (v.has_delay) std::fprintf(f_, "%.3f", v.delay_m);
     std::fprintf(f_, ",%.6g\n", v.weight[static_cast<int>(m)]);
-    if (src_ != nullptr && (v.residual_flagged || v.correction_rejected))
-      std::fprintf(src_, "%.3f,%s,%s\n", t_s, name, v.residual_flagged ? "residual" : "rejected_correction");
+    // Why a satellite is not plain LOS when the reason is not the class itself:
+    // the residual test, a rejected correction, or the unobserved-space rule (b).
+    const char* src = v.residual_flagged          ? "residual"
+                      : v.correction_rejected     ? "rejected_correction"
+                      : v.outcome == RayOutcome::kLikelyBlocked ? "unobserved"
+                                                  : nullptr;
+    if (src_ != nullptr && src != nullptr) std::fprintf(src_, "%.3f,%s,%s\n", t_s, name, src);
   }
 }
 

@@ -96,11 +96,16 @@ TEST_F(PipelineSimE2e, CrWlsBeatsWlsAndLowSatellitesAreDetected) {
   EXPECT_LT(cr->mean_m, 0.85 * wls->mean_m);
   EXPECT_GT(sky.bins[0].true_nlos, 50);
   // The map's own verdicts (the residual test's de-weightings count as LOS):
-  // 63.3/54.1/9.5 % detected, 17.6/15.1/3.5 % false alarms on this drive. The
-  // bounds guard the transient-return rule (without it: 38-58 % false alarms).
+  // 61.2/64.4/4.8 % detected, 11.8/14.2/4.3 % false alarms on this drive (before
+  // the field-of-view rule of (b): 63.3/54.1/9.5 and 17.6/15.1/3.5 %). The bounds
+  // guard the transient-return rule (without it: 38-58 % false alarms) and the
+  // field-of-view rule (without it 17.6 % at 0-30 deg).
   ASSERT_TRUE(sky.has_map_bins);
+  for (const auto& b : sky.map_bins)
+    std::printf("[skyray map] el %2.0f-%2.0f detection %.1f %% false alarm %.1f %%\n", b.lo_deg, b.hi_deg,
+                100.0 * b.detection_rate(), 100.0 * b.false_alarm_rate());
   EXPECT_GT(sky.map_bins[0].detection_rate(), 0.60);
-  EXPECT_LT(sky.map_bins[0].false_alarm_rate(), 0.25);
+  EXPECT_LT(sky.map_bins[0].false_alarm_rate(), 0.16);
   EXPECT_LT(sky.map_bins[1].false_alarm_rate(), 0.22);
   EXPECT_LT(sky.map_bins[2].false_alarm_rate(), 0.06);
   // Where a reflector was found, the delay must match the simulator's path geometry.

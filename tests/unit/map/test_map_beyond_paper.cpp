@@ -89,6 +89,37 @@ TEST(BeyondPaper, UnobservedSpaceAboveATallFacadeIsLikelyBlocked) {
   EXPECT_EQ(RayMarcher(fl.map).march(a, u).outcome, RayOutcome::kLos);  // observed roof: no false alarm
 }
 
+TEST(BeyondPaper, FieldOfViewMarksAWallTopSeenFromBelowItsHighestBeam) {
+  // Same walls, but no carving beam passes over them (carving off): only the
+  // field-of-view rule can tell that the 3 m wall's top is its real top. Its top
+  // is seen at ~5 deg, below the +10.7 deg beam, so the beams above it passed
+  // over it; the 40 m facade's highest points are at the top beam itself.
+  Scene tall, low;
+  tall.boxes.push_back({{10.0, -40.0, 0.0}, {12.0, 40.0, 40.0}});
+  low.boxes.push_back({{10.0, -40.0, 0.0}, {12.0, 40.0, 3.0}});
+  // A tall building behind the antenna keeps the map's top high, so the ray
+  // cannot simply leave above it (it would then be LOS for that reason alone).
+  low.boxes.push_back({{-25.0, -40.0, 0.0}, {-23.0, 40.0, 40.0}});
+  MapParams fov;
+  fov.carving = false;
+  MapParams no_fov = fov;
+  no_fov.fov_marks_observed_top = false;
+  Fx ft(fov), fl(fov), fl_off(no_fov);
+  for (int i = 0; i < 20; ++i) {
+    const Eigen::Vector3d pos(0, -10.0 + 1.0 * i, 1.9);
+    ft.insert(scan(tall, pos, deg(90), pattern(), 0.1 * i));
+    const ScanFrame f = scan(low, pos, deg(90), pattern(), 0.1 * i);
+    fl.insert(f);
+    fl_off.insert(f);
+  }
+  const Eigen::Vector3d a(0, 0, 1.9);
+  const Eigen::Vector3d u = enu_dir(deg(90), deg(25));
+  ASSERT_FALSE(low.blocked(a, u));
+  EXPECT_EQ(RayMarcher(fl_off.map).march(a, u).outcome, RayOutcome::kLikelyBlocked);  // the false alarm it removes
+  EXPECT_EQ(RayMarcher(fl.map).march(a, u).outcome, RayOutcome::kLos);
+  EXPECT_EQ(RayMarcher(ft.map).march(a, u).outcome, RayOutcome::kLikelyBlocked);  // a facade above the FOV stays
+}
+
 TEST(BeyondPaper, SpecularCheckRejectsAPoleTheClosestRulePicks) {
   // Satellite west at 30 deg; a wall 10 m east faces it (true delay 2 * 10 * cos 30 = 17.32 m);
   // a lamp pole 4 m east, 3 m north is closer but cannot mirror the satellite onto the antenna.

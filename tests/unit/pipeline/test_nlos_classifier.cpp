@@ -35,6 +35,18 @@ void add_wall(std::vector<LidarPoint>* pts, double x_m, double y0, double y1, do
       pts->push_back({static_cast<float>(x_m), static_cast<float>(y), static_cast<float>(z)});
 }
 
+/// skyray mode for these frames. They are point grids, not scans: their
+/// "highest beam" would be the west wall's top (72 deg up), and under it the
+/// east wall's top lies well inside that field of view, so the field-of-view
+/// rule of (b) would call the space above the east wall observed. These tests
+/// are about the column rule itself, so that rule is off (it has its own test
+/// with a real beam pattern, test_map_beyond_paper).
+PipelineParams skyray_grid_frames() {
+  PipelineParams p = PipelineParams::skyray_mode();
+  p.map.fov_marks_observed_top = false;
+  return p;
+}
+
 struct Street {
   std::unique_ptr<Storage> storage = std::make_unique<Storage>();
   SlidingWindowMap map;
@@ -63,12 +75,12 @@ struct Street {
 
 TEST(NlosClassifier, BlockedRayWithMirrorWallIsCorrectedByTheSpecularDelay) {
   // The reflected leg passes 5.9 m above the 5 m east wall. This one synthetic frame
-  // has no beams above that wall: with a 10 m column depth of the unobserved-space
-  // rule the leg is "likely blocked" and nothing is corrected (checked first); with
-  // the default 4 m depth the space that far above the wall does not count.
-  PipelineParams deep = PipelineParams::skyray_mode();
-  deep.map.unobserved_column_depth = 20;
-  EXPECT_EQ(Street(deep).classify(90.0, 20.0).cls, SatClass::kNlosDeweighted);
+  // has no carving beam above that wall: by the column rule alone (field-of-view
+  // rule off) the leg is "likely blocked" and nothing is corrected (checked first).
+  // In skyray mode the field-of-view rule sees the east wall's top far below the
+  // frame's highest return (the west wall's top), so the space above it counts as
+  // observed and the leg is clear.
+  EXPECT_EQ(Street(skyray_grid_frames()).classify(90.0, 20.0).cls, SatClass::kNlosDeweighted);
   const Street s(PipelineParams::skyray_mode());
   const RayVerdict v = s.classify(90.0, 20.0);
   ASSERT_EQ(v.status, Status::kOk);
@@ -98,7 +110,7 @@ TEST(NlosClassifier, SkyrayModeDistrustsAWallTopNeverSeenFromAbove) {
   // The ray passes 3.4 m above the east wall's top (7 voxels), and nothing in
   // the window ever observed that space free: beyond-paper (b) calls it likely
   // blocked, so the satellite is treated as NLOS.
-  const Street s(PipelineParams::skyray_mode());
+  const Street s(skyray_grid_frames());
   const RayVerdict v = s.classify(90.0, 40.0);
   EXPECT_EQ(v.outcome, RayOutcome::kLikelyBlocked);
   EXPECT_TRUE(is_nlos(v.cls));
@@ -110,7 +122,7 @@ TEST(NlosClassifier, SkyrayModeDistrustsAWallTopNeverSeenFromAbove) {
 TEST(NlosClassifier, BlockedWithoutAnyClearReflectorIsDeweighted) {
   // West at 20 deg: blocked by the 30 m wall; a reflection would need the east
   // wall, whose return leg toward the west satellite hits the 30 m wall again.
-  const Street s(PipelineParams::skyray_mode());
+  const Street s(skyray_grid_frames());
   const RayVerdict v = s.classify(270.0, 20.0);
   EXPECT_EQ(v.outcome, RayOutcome::kNlos);
   EXPECT_EQ(v.cls, SatClass::kNlosDeweighted);
@@ -118,7 +130,7 @@ TEST(NlosClassifier, BlockedWithoutAnyClearReflectorIsDeweighted) {
 }
 
 TEST(NlosClassifier, EmptySkyAboveTheMapIsLosByDefault) {
-  const Street s(PipelineParams::skyray_mode(), /*low_only=*/true);
+  const Street s(skyray_grid_frames(), /*low_only=*/true);
   EXPECT_EQ(s.classify(90.0, 40.0).cls, SatClass::kLosDefault);
   EXPECT_EQ(s.classify(0.0, 15.0).cls, SatClass::kLosDefault);
 }
