@@ -75,22 +75,35 @@ bool column_bricks_below(const VoxelGrid& g, const VoxelKey& k, std::uint32_t de
 bool unobserved_above_column(const SlidingWindowMap& map, std::uint32_t depth, const VoxelKey& k,
                              BrickCache* cache) {
   const std::uint32_t oldest = map.ring().size() > 0 ? map.ring().frame(0).seq : 0u;
-  for (std::uint32_t d = 1; d <= depth; ++d) {
-    const VoxelKey below{k.x, k.y, k.z - static_cast<std::int32_t>(d)};
+  const std::int32_t z_end = k.z - static_cast<std::int32_t>(depth);
+  std::int32_t z = k.z - 1;
+  // Brick by brick: one cache lookup per brick, then the column's bits in it
+  // (a deep column would otherwise cost a lookup per voxel at every step).
+  while (z >= z_end) {
+    const std::int32_t brick_lo = z & ~((1 << kBrickShift) - 1);  // lowest z index of this brick
+    const std::int32_t lo = brick_lo > z_end ? brick_lo : z_end;
+    VoxelKey below{k.x, k.y, z};
     const BrickSlot* b = cache->get(below);
-    if (b == nullptr || !brick_has(*b, below)) continue;
-    const VoxelSlot* s = map.grid().find(below);
-    if (s == nullptr) continue;
-    if (brick_nibble(*b, below) == 0) {
-      // A transient return (a mover's trail) says nothing about the column: look further down.
-      if (s->first_seq == kRetiredTransientSeq) continue;
-      // An occupied voxel with effective count 0 was carved: a beam saw it free,
-      // the column is observed here.
-      return false;
+    if (b == nullptr) {
+      z = brick_lo - 1;
+      continue;
     }
-    // The top of this occupied column: observed if some beam of the window
-    // crossed the voxel above it.
-    return s->above_free_seq == 0 || s->above_free_seq < oldest;
+    for (; z >= lo; --z) {
+      below.z = z;
+      if (!brick_has(*b, below)) continue;
+      const VoxelSlot* s = map.grid().find(below);
+      if (s == nullptr) continue;
+      if (brick_nibble(*b, below) == 0) {
+        // A transient return (a mover's trail) says nothing about the column: look further down.
+        if (s->first_seq == kRetiredTransientSeq) continue;
+        // An occupied voxel with effective count 0 was carved: a beam saw it free,
+        // the column is observed here.
+        return false;
+      }
+      // The top of this occupied column: observed if some beam of the window
+      // crossed the voxel above it, or the field of view reached over it.
+      return s->above_free_seq == 0 || s->above_free_seq < oldest;
+    }
   }
   return false;
 }
