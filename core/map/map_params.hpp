@@ -96,6 +96,11 @@ struct MapParams {
   /// the carving subsample marks tops, and most roof edges stay "unobserved".
   bool fov_marks_observed_top = true;
   double fov_top_margin_voxels = 0.5;  ///< how far above the point the field of view must reach [voxels]
+  /// The unobserved-space outcome is not given closer than this horizontally to the
+  /// ray's start. There, an occupied column whose top the LiDAR never saw is mostly a
+  /// vehicle in the next lane (a 4.4 m bus roof 5 m away is 26 deg up, far above the
+  /// +10.7 deg field of view), not a facade taller than what was seen [m].
+  double unobserved_min_distance_m = 5.0;
 
   /// The paper's method literally: every improvement off.
   static MapParams paper() {

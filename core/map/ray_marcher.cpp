@@ -126,6 +126,7 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
   const auto n_steps = static_cast<std::uint32_t>(std::floor((prm.max_distance_m - start_m) / step)) + 1u;
   const double brick_m = v * (1 << kBrickShift);
   const bool unobs = prm.unobserved_outcome && climbing;
+  const double hz = std::sqrt(u.x() * u.x() + u.y() * u.y());  // horizontal share of a step
   // Block base: floor(p/v - 1/2) for 2x2x2, floor(p/v) - 1 for 3x3x3.
   const double off = NB == 3 ? 1.0 : 0.5;
   BrickCache cache(g);
@@ -230,7 +231,7 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
       r.blocking_point_m = sum / static_cast<double>(n);
       break;
     }
-    if (unobs) {
+    if (unobs && d * hz >= prm.unobserved_min_distance_m) {
       const VoxelKey here{voxel_index(pt.x(), inv), voxel_index(pt.y(), inv), voxel_index(pt.z(), inv)};
       if (cache.nibble(here) == 0 && unobserved_above_column(map, prm.unobserved_column_depth, here, &cache)) {
         r.outcome = RayOutcome::kLikelyBlocked;

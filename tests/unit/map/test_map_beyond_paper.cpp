@@ -120,6 +120,28 @@ TEST(BeyondPaper, FieldOfViewMarksAWallTopSeenFromBelowItsHighestBeam) {
   EXPECT_EQ(RayMarcher(ft.map).march(a, u).outcome, RayOutcome::kLikelyBlocked);  // a facade above the FOV stays
 }
 
+TEST(BeyondPaper, NoUnobservedVerdictOverAVehicleInTheNextLane) {
+  // A 4.4 m tall bus 3 m east of the sensor, alongside for 20 frames: its roof is
+  // ~40 deg up, never inside the field of view, so its top is "unobserved". A
+  // tall building 25 m behind the antenna keeps the map's top high.
+  Scene s;
+  s.boxes.push_back({{3.0, -6.0, 0.0}, {5.5, 6.0, 4.4}});
+  s.boxes.push_back({{-27.0, -60.0, 0.0}, {-25.0, 60.0, 40.0}});
+  MapParams near_too;
+  near_too.unobserved_min_distance_m = 0.0;
+  Fx fd{MapParams()}, fn(near_too);
+  for (int i = 0; i < 20; ++i) {
+    const ScanFrame f = scan(s, Eigen::Vector3d(0, 0, 1.9), deg(90), pattern(), 0.1 * i);
+    fd.insert(f);
+    fn.insert(f);
+  }
+  const Eigen::Vector3d a(0, 0, 1.9);
+  const Eigen::Vector3d u = enu_dir(deg(90), deg(55));  // over the bus roof at 6.2-9.8 m
+  ASSERT_FALSE(s.blocked(a, u));
+  EXPECT_EQ(RayMarcher(fn.map).march(a, u).outcome, RayOutcome::kLikelyBlocked);  // the false alarm
+  EXPECT_EQ(RayMarcher(fd.map).march(a, u).outcome, RayOutcome::kLos);
+}
+
 TEST(BeyondPaper, SpecularCheckRejectsAPoleTheClosestRulePicks) {
   // Satellite west at 30 deg; a wall 10 m east faces it (true delay 2 * 10 * cos 30 = 17.32 m);
   // a lamp pole 4 m east, 3 m north is closer but cannot mirror the satellite onto the antenna.
