@@ -92,22 +92,22 @@ TEST_F(PipelineSimE2e, CrWlsBeatsWlsAndLowSatellitesAreDetected) {
   EXPECT_GT(wls->with_truth, 40);
   EXPECT_EQ(cr->with_truth, wls->with_truth);  // same epochs solved: the comparison is fair
   std::printf("cr-wls / wls mean 2D error ratio (skyray): %.3f\n", cr->mean_m / wls->mean_m);
-  // Issue 5's medium target (0.85); this drive gives 0.71 (2.46 vs 3.48 m).
+  // Issue 5's medium target (0.85); this drive gives 0.69.
   EXPECT_LT(cr->mean_m, 0.85 * wls->mean_m);
   EXPECT_GT(sky.bins[0].true_nlos, 50);
   // The map's own verdicts (the residual test's de-weightings count as LOS):
-  // 61.2/64.4/4.8 % detected, 11.8/14.2/4.3 % false alarms on this drive (before
-  // the field-of-view rule of (b): 63.3/54.1/9.5 and 17.6/15.1/3.5 %). The bounds
-  // guard the transient-return rule (without it: 38-58 % false alarms) and the
-  // field-of-view rule (without it 17.6 % at 0-30 deg).
+  // 61.2/63.0/0.0 % detected, 11.8/11.4/0.3 % false alarms on this drive (before
+  // the field-of-view and 5 m rules of (b): 63.3/54.1/9.5 and 17.6/15.1/3.5 %). The
+  // bounds guard the transient-return rule (without it: 38-58 % false alarms), the
+  // field-of-view rule (without it 17.6 % at 0-30 deg) and the 5 m rule (60-90 deg).
   ASSERT_TRUE(sky.has_map_bins);
   for (const auto& b : sky.map_bins)
     std::printf("[skyray map] el %2.0f-%2.0f detection %.1f %% false alarm %.1f %%\n", b.lo_deg, b.hi_deg,
                 100.0 * b.detection_rate(), 100.0 * b.false_alarm_rate());
   EXPECT_GT(sky.map_bins[0].detection_rate(), 0.60);
   EXPECT_LT(sky.map_bins[0].false_alarm_rate(), 0.16);
-  EXPECT_LT(sky.map_bins[1].false_alarm_rate(), 0.22);
-  EXPECT_LT(sky.map_bins[2].false_alarm_rate(), 0.06);
+  EXPECT_LT(sky.map_bins[1].false_alarm_rate(), 0.18);
+  EXPECT_LT(sky.map_bins[2].false_alarm_rate(), 0.02);
   // Where a reflector was found, the delay must match the simulator's path geometry.
   EXPECT_GT(sky.delay_pairs, 30);
   EXPECT_LT(sky.delay_abs_err_median_m, 1.0);
