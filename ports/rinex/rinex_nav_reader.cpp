@@ -132,6 +132,7 @@ void decode_kepler(const SatId& sat, const GnssTime& toc_sys, const double* d, K
   } else if (sat.sys == GnssSystem::kGalileo) {
     e->toc = toc_sys;  // GST = GPST
     e->iode = static_cast<int>(d[3]);  // IODnav
+    e->iodc = e->iode;                 // one IODnav for orbit and clock (as the I/NAV assembler sets it)
     e->week = static_cast<int>(d[21]); // RINEX gives the GAL week aligned to GPS weeks
     e->toe = adjust_week(GnssTime::from_week_tow(e->week, d[11]), toc_sys);
     e->ttr = adjust_week(GnssTime::from_week_tow(e->week, d[27]), toc_sys);

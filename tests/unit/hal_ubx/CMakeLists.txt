@@ -4,7 +4,7 @@ skyray_add_gtest(hal_ubx_unit_test
   LIBS skyray_hal)
 skyray_add_gtest(hal_ubx_realdata_test
   SOURCES rawx_realdata_test.cpp sfrbx_realdata_test.cpp split_resync_realdata_test.cpp ephemeris_roundtrip_test.cpp
-  LIBS skyray_hal
+  LIBS skyray_hal skyray_ports
   LABELS realdata)
 skyray_add_gtest(hal_ubx_noalloc_test
   SOURCES noalloc_test.cpp

@@ -14,10 +14,25 @@
 #include "hal/ubx/rxm_sfrbx.hpp"
 #include "hal/ubx/ubx_decoder.hpp"
 #include "hal/ubx/ubx_writer.hpp"
-#include "tests/unit/hal_ubx/rinex_nav_mini.hpp"
+#include "ports/rinex/rinex_nav_reader.hpp"
+#include "tests/unit/hal_ubx/test_files.hpp"
 
 namespace skyray::hal {
 namespace {
+
+/// The broadcast records of one real RINEX navigation file (ports/rinex reader).
+ports::NavData read_nav(const std::string& path) {
+  ports::NavData nav;
+  ports::ParseError pe;
+  EXPECT_TRUE(ports::read_rinex_nav(path, &nav, &pe)) << pe.to_string();
+  return nav;
+}
+bool klobuchar_present(const KlobucharParams& k) {
+  for (int i = 0; i < 4; ++i)
+    if (k.alpha[i] != 0.0 || k.beta[i] != 0.0) return true;
+  return false;
+}
+
 
 constexpr double kPi = 3.1415926535898;
 double p2(int e) { return std::ldexp(1.0, e); }
@@ -123,7 +138,7 @@ std::vector<KeplerEphemeris> one_per_upload(const std::vector<KeplerEphemeris>& 
 }
 
 TEST(EphemerisRoundTrip, GpsLnavFromHongKongRinex) {
-  const auto nav = test::read_rinex_nav_mini(test::shared_data("hk-tst-2019-m8t-drive/hksc1180.19n"));
+  const auto nav = read_nav(test::shared_data("hk-tst-2019-m8t-drive/hksc1180.19n"));
   const auto list = one_per_upload(nav.eph, GnssSystem::kGps);
   ASSERT_GE(list.size(), 100u);
   int checked = 0;
@@ -155,8 +170,8 @@ TEST(EphemerisRoundTrip, GpsLnavFromHongKongRinex) {
 }
 
 TEST(EphemerisRoundTrip, GpsKlobucharFromHongKongRinexHeader) {
-  const auto nav = test::read_rinex_nav_mini(test::shared_data("hk-tst-2019-m8t-drive/hksc1180.19n"));
-  ASSERT_TRUE(nav.ion_gps_found);
+  const auto nav = read_nav(test::shared_data("hk-tst-2019-m8t-drive/hksc1180.19n"));
+  ASSERT_TRUE(klobuchar_present(nav.ion_gps));
   LnavSubframe sf4;
   lnav_encode_klobuchar(nav.ion_gps, 345600.0, &sf4);
   std::uint32_t words[10];
@@ -177,8 +192,8 @@ TEST(EphemerisRoundTrip, GpsKlobucharFromHongKongRinexHeader) {
 }
 
 TEST(EphemerisRoundTrip, BeidouKlobucharFromHongKongRinexHeader) {
-  const auto nav = test::read_rinex_nav_mini(test::shared_data("hk-tst-2019-m8t-drive/hksc1180.19b"));
-  ASSERT_TRUE(nav.ion_bds_found);
+  const auto nav = read_nav(test::shared_data("hk-tst-2019-m8t-drive/hksc1180.19b"));
+  ASSERT_TRUE(klobuchar_present(nav.ion_bds));
   KeplerEphemeris e = nav.eph.at(0);
   for (const auto& x : nav.eph)
     if (!bds_is_geo(x.sat.prn)) e = x;  // a D1 satellite
@@ -204,7 +219,7 @@ TEST(EphemerisRoundTrip, BeidouKlobucharFromHongKongRinexHeader) {
 }
 
 TEST(EphemerisRoundTrip, BeidouD1AndD2FromHongKongRinex) {
-  const auto nav = test::read_rinex_nav_mini(test::shared_data("hk-tst-2019-m8t-drive/hksc1180.19b"));
+  const auto nav = read_nav(test::shared_data("hk-tst-2019-m8t-drive/hksc1180.19b"));
   const auto list = one_per_upload(nav.eph, GnssSystem::kBeidou);
   ASSERT_GE(list.size(), 100u);
   int geo = 0, meo = 0;
@@ -241,7 +256,7 @@ TEST(EphemerisRoundTrip, BeidouD1AndD2FromHongKongRinex) {
 }
 
 TEST(EphemerisRoundTrip, GalileoInavFromHongKongRinex) {
-  const auto nav = test::read_rinex_nav_mini(test::shared_data("hk-tst-2020-f9p-static/hksc155c.20l"));
+  const auto nav = read_nav(test::shared_data("hk-tst-2020-f9p-static/hksc155c.20l"));
   // I/NAV records only (data source bit 0 or 2), E5b/E1 clock (bit 9).
   std::vector<KeplerEphemeris> list;
   for (const auto& e : nav.eph)
