@@ -52,6 +52,11 @@ Status SlidingWindowMap::init(const MapParams& params, const MapStorageView& s) 
   if (!(params.step_m > 0.0 && params.max_distance_m > 0.0 && params.azimuth_res_deg > 0.0)) {
     return Status::kInvalidArgument;
   }
+  // (b) knobs: NaN would silently switch a rule off (every comparison false).
+  if (!(params.fov_top_margin_voxels >= 0.0 && params.fov_top_margin_voxels <= 64.0) ||
+      !(params.unobserved_min_distance_m >= 0.0 && params.unobserved_min_distance_m <= 1000.0)) {
+    return Status::kInvalidArgument;
+  }
   if (s.group_table.size() < 2 * std::size_t{s.points_per_frame} || s.group_used.size() != s.points_per_frame) {
     return Status::kInvalidArgument;
   }

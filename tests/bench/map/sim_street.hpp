@@ -80,8 +80,10 @@ inline SimStreet simulate_street(const std::string& preset, std::uint64_t seed, 
       f.q = Eigen::Quaterniond(r_yaw);
       f.t = o_ref;
       f.points.reserve(pts.size());
-      Eigen::Matrix3d r;
-      Eigen::Vector3d o;
+      // Set by the first point (last_t starts out of range); initialised anyway
+      // because GCC -O3 cannot see that and -Werror=maybe-uninitialized stops the Release build.
+      Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+      Eigen::Vector3d o = Eigen::Vector3d::Zero();
       float last_t = -1.0f;
       for (const sim::LidarPoint& p : pts) {
         if (std::fabs(p.time_s - last_t) > 4e-5f) {  // one pose per firing sequence (46 us, < 0.5 mm of motion)

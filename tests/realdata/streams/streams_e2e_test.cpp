@@ -141,6 +141,10 @@ Track read_track(const std::string& file) {
   return t;
 }
 
+/// The class of every satellite-epoch, with "/residual" appended when the CR-WLS
+/// residual test (not the map) de-weighted it (sats_source.csv): sats.csv shows
+/// NLOS_DEWEIGHTED either way, but only a map verdict removes the satellite from
+/// WLS-NE and de-weights it in R-WLS, so the two do not give the same fixes.
 Classes read_classes(const std::string& run) {
   Classes c;
   std::istringstream in(slurp(run + "/sats.csv"));
@@ -149,6 +153,12 @@ Classes read_classes(const std::string& run) {
   while (std::getline(in, line)) {
     const auto f = split(line);
     if (f.size() >= 6) c[{f[0], f[1]}] = f[5];
+  }
+  std::istringstream src(slurp(run + "/sats_source.csv"));
+  std::getline(src, line);
+  while (std::getline(src, line)) {
+    const auto f = split(line);
+    if (f.size() >= 3 && f[2] == "residual" && c.count({f[0], f[1]}) != 0) c[{f[0], f[1]}] += "/residual";
   }
   return c;
 }

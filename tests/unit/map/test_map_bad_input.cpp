@@ -147,6 +147,13 @@ TEST(MapBadInput, InitRejectsBadCapacitiesAndParams) {
   EXPECT_EQ(map.init(p, st->view()), Status::kInvalidArgument);
   p.downsample_m = 0.0;
   EXPECT_EQ(map.init(p, st->view()), Status::kOk);
+  p.fov_top_margin_voxels = std::nan("");  // would switch the field-of-view rule off unnoticed
+  EXPECT_EQ(map.init(p, st->view()), Status::kInvalidArgument);
+  p = MapParams();
+  p.unobserved_min_distance_m = -1.0;
+  EXPECT_EQ(map.init(p, st->view()), Status::kInvalidArgument);
+  p.unobserved_min_distance_m = std::nan("");
+  EXPECT_EQ(map.init(p, st->view()), Status::kInvalidArgument);
 }
 
 }  // namespace
