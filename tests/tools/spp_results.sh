@@ -45,6 +45,10 @@ solve. `--gate rtklib` is RTKLIB's validation (chi-square at α = 0.001 and GDOP
 `--gate none` keeps every converged solution; `--weighting gogps` is the paper's SNR/elevation
 model (eq. 12 corrected, docs/algorithms.md §2: T = 50, F = 10, A = 30, a = 30, no clamp).
 
+The LiDAR-aided pipeline (WLS, WLS-NE, R-WLS, CR-WLS with the map; skyray, paper and oracle
+modes on simulated 300 s drives, 3 seeds per canyon, against issue 5's targets) is in
+`docs/results-pipeline.md`, produced by `tests/tools/pipeline_results.py`.
+
 HDR
   run_case "GSI GEONET 0759 (static, GPS, RINEX 2.10, truth = published ECEF)" rtklib-test-rinex spp.conf 1 G \
     "--truth-ecef -3976219.5082,3382372.5671,3652512.9849" 07590920.05o 07590920.05n
