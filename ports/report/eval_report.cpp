@@ -19,6 +19,17 @@
 namespace skyray::ports {
 namespace {
 
+/// One satellite-epoch's verdict against its truth label, into an elevation bin.
+void score_verdict(bool true_nlos, bool est_nlos, ElevationBinScore* bin) {
+  if (true_nlos) {
+    ++bin->true_nlos;
+    if (est_nlos) ++bin->detected;
+  } else {
+    ++bin->true_los;
+    if (est_nlos) ++bin->false_alarms;
+  }
+}
+
 const char* kMethods[] = {"wls", "wls-ne", "r-wls", "cr-wls"};
 
 std::vector<std::string> split_csv(const std::string& line) {
@@ -181,23 +192,10 @@ bool evaluate_run(const std::string& dataset_dir, const std::string& run_dir, Ev
     ++out->matched_sats;
     const bool est_nlos = cls == "NLOS_CORRECTED" || cls == "NLOS_DEWEIGHTED";
     const bool true_nlos = it->second->los == 0;
-    ElevationBinScore& bin = out->bins[el < 30.0 ? 0 : el < 60.0 ? 1 : 2];
-    if (true_nlos) {
-      ++bin.true_nlos;
-      if (est_nlos) ++bin.detected;
-    } else {
-      ++bin.true_los;
-      if (est_nlos) ++bin.false_alarms;
-    }
+    const int b = el < 30.0 ? 0 : el < 60.0 ? 1 : 2;
+    score_verdict(true_nlos, est_nlos, &out->bins[b]);
     const bool map_nlos = est_nlos && residual_only.find({time_key(t), sat.index()}) == residual_only.end();
-    ElevationBinScore& mbin = out->map_bins[el < 30.0 ? 0 : el < 60.0 ? 1 : 2];
-    if (true_nlos) {
-      ++mbin.true_nlos;
-      if (map_nlos) ++mbin.detected;
-    } else {
-      ++mbin.true_los;
-      if (map_nlos) ++mbin.false_alarms;
-    }
+    score_verdict(true_nlos, map_nlos, &out->map_bins[b]);
     double est = 0;
     if (cls == "NLOS_CORRECTED" && true_nlos && it->second->has_delay && it->second->delay_m > 0.0 &&
         parse_real(w[6], &est)) {
