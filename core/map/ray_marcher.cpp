@@ -291,6 +291,7 @@ MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3
   const double brick_m = v * (1 << kBrickShift);
   const std::int32_t top = g.top_z_index();
   const bool climbing = u.z() >= 0.0;
+  const double hz = std::sqrt(u.x() * u.x() + u.y() * u.y());  // horizontal share of the distance
   BrickCache cache(g);
   VoxelDda dda;
   dda.init(o, u, start_m, v);
@@ -341,7 +342,7 @@ MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3
                            0.01 / c * Eigen::Vector3d(s->sum_cm[0], s->sum_cm[1], s->sum_cm[2]);
       break;
     }
-    if (prm.unobserved_outcome && climbing && c == 0 &&
+    if (prm.unobserved_outcome && climbing && c == 0 && dda.t_m * hz >= prm.unobserved_min_distance_m &&
         unobserved_above_column(*map_, prm.unobserved_column_depth, dda.key, &cache)) {
       r.outcome = RayOutcome::kLikelyBlocked;
       r.distance_m = dda.t_m;
