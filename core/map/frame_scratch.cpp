@@ -2,45 +2,51 @@
 
 namespace skyray {
 
-Status FrameScratch::init(Span<ScratchEntry> table, Span<std::uint32_t> used) {
-  const std::size_t n = table.size();
-  if (n < 2 || (n & (n - 1)) != 0 || used.empty() || used.size() > n / 2) return Status::kInvalidArgument;
-  table_ = table;
-  used_ = used;
+Status FrameScratch::init(Span<std::uint32_t> index, Span<ScratchEntry> entries) {
+  const std::size_t n = index.size();
+  if (n < 2 || (n & (n - 1)) != 0 || entries.empty() || entries.size() > n / 2) return Status::kInvalidArgument;
+  index_ = index;
+  entries_ = entries;
   mask_ = static_cast<std::uint32_t>(n - 1);
-  for (ScratchEntry& e : table_) e = ScratchEntry{};
-  gen_ = 0;
-  reset();
+  for (std::uint32_t& i : index_) i = 0;
+  n_used_ = 0;
   return Status::kOk;
 }
 
 void FrameScratch::reset() {
-  ++gen_;
-  if (gen_ == 0) {  // wrapped after 2^32 frames: really clear once
-    for (ScratchEntry& e : table_) e = ScratchEntry{};
-    gen_ = 1;
+  for (std::uint32_t i = 0; i < n_used_; ++i) {
+    const std::uint32_t s = entries_[i].slot;
+    if (s != kNoScratchSlot) index_[s] = 0;
   }
   n_used_ = 0;
+}
+
+ScratchEntry* FrameScratch::new_entry(std::uint64_t key, std::uint32_t slot) {
+  if (n_used_ >= entries_.size()) return nullptr;
+  ScratchEntry& e = entries_[n_used_++];
+  e.key = key;
+  e.count = 0;
+  e.slot = slot;
+  e.start = 0;
+  e.sum_cm[0] = e.sum_cm[1] = e.sum_cm[2] = 0;
+  e.flags = 0;
+  return &e;
 }
 
 ScratchEntry* FrameScratch::slot_for(std::uint64_t key, bool* created) {
   *created = false;
   std::uint32_t i = static_cast<std::uint32_t>(hash_voxel_word(key)) & mask_;
-  // Load stays <= 1/2 (used.size() <= table/2), so an empty slot is always reached.
+  // Load stays <= 1/2 (entries.size() <= index/2), so a free slot is always reached.
   for (std::uint32_t d = 0; d <= mask_; ++d, i = (i + 1) & mask_) {
-    ScratchEntry& e = table_[i];
-    if (e.gen != gen_) {
-      if (n_used_ >= used_.size()) return nullptr;
-      e.key = key;
-      e.gen = gen_;
-      e.count = 0;
-      e.sum_cm[0] = e.sum_cm[1] = e.sum_cm[2] = 0;
-      e.flags = 0;
-      used_[n_used_++] = i;
+    const std::uint32_t v = index_[i];
+    if (v == 0) {
+      ScratchEntry* e = new_entry(key, i);
+      if (e == nullptr) return nullptr;
+      index_[i] = n_used_;  // entry index + 1
       *created = true;
-      return &e;
+      return e;
     }
-    if (e.key == key) return &e;
+    if (entries_[v - 1].key == key) return &entries_[v - 1];
   }
   return nullptr;
 }
@@ -49,8 +55,15 @@ ScratchEntry* FrameScratch::add(std::uint64_t key, const std::int32_t off_cm[3])
   bool created = false;
   ScratchEntry* e = slot_for(key, &created);
   if (e == nullptr) return nullptr;
-  ++e->count;
-  for (int a = 0; a < 3; ++a) e->sum_cm[a] += off_cm[a];
+  accumulate(e, off_cm);
+  return e;
+}
+
+ScratchEntry* FrameScratch::append_run(std::uint64_t key, const std::int32_t off_cm[3]) {
+  ScratchEntry* e = n_used_ > 0 && entries_[n_used_ - 1].key == key ? &entries_[n_used_ - 1]
+                                                                      : new_entry(key, kNoScratchSlot);
+  if (e == nullptr) return nullptr;
+  accumulate(e, off_cm);
   return e;
 }
 
@@ -63,9 +76,9 @@ bool FrameScratch::test_and_set(std::uint64_t key) {
 ScratchEntry* FrameScratch::find(std::uint64_t key) {
   std::uint32_t i = static_cast<std::uint32_t>(hash_voxel_word(key)) & mask_;
   for (std::uint32_t d = 0; d <= mask_; ++d, i = (i + 1) & mask_) {
-    ScratchEntry& e = table_[i];
-    if (e.gen != gen_) return nullptr;
-    if (e.key == key) return &e;
+    const std::uint32_t v = index_[i];
+    if (v == 0) return nullptr;
+    if (entries_[v - 1].key == key) return &entries_[v - 1];
   }
   return nullptr;
 }

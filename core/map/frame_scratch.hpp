@@ -1,6 +1,17 @@
 // Per-frame grouping table: collects the points of one frame by voxel so the
 // big grid is touched once per voxel, not once per point, on insert and on
-// evict. Generation stamps make reset O(1). Caller-owned storage.
+// evict. Caller-owned storage.
+//
+// Layout (why): a 4-byte index table (power of two, load <= 1/2) points into a
+// dense array of entries in creation order. For a 65 k-point sweep the index is
+// 512 KB and the ~15 k live entries ~0.6 MB, so grouping runs out of L2; the
+// former table of 40-byte entries was 5 MB and missed cache on nearly every
+// point (session-4 perf: a quarter of the insert time). Reset clears only the
+// index slots that were used, O(distinct keys).
+//
+// Entries can also be appended without the index (append_run()): evict and
+// the transient-return pass walk a stored frame whose points are already
+// grouped by voxel (SlidingWindowMap stores them so) and need no hashing.
 #pragma once
 #include <cstdint>
 
@@ -10,33 +21,52 @@
 
 namespace skyray {
 
+/// Flag bits of ScratchEntry::flags.
+enum ScratchFlag : std::uint32_t {
+  kScratchRefused = 1u,         ///< the grid refused the voxel (full policy)
+  kScratchFovInside = 2u,       ///< a point of the voxel had field of view above it (beyond-paper (b))
+  kScratchFovEdge = 4u,         ///< a point of the voxel lay at the top beam's edge
+};
+
 struct ScratchEntry {
   std::uint64_t key = kEmptyVoxelWord;
-  std::uint32_t gen = 0;
   std::uint32_t count = 0;
+  std::uint32_t slot = 0;       ///< index-table slot, kNoScratchSlot for appended runs
+  std::uint32_t start = 0;      ///< first point of the voxel in a grouped frame (caller's use)
   std::int32_t sum_cm[3] = {0, 0, 0};
-  std::uint32_t flags = 0;  ///< bit 0: refused by the grid
+  std::uint32_t flags = 0;      ///< ScratchFlag bits
+  std::uint32_t pad = 0;
 };
+constexpr std::uint32_t kNoScratchSlot = 0xFFFFFFFFu;
 
 class FrameScratch {
  public:
-  /// table.size(): power of two, >= 2 * max distinct keys per frame; used.size() >= max keys.
-  Status init(Span<ScratchEntry> table, Span<std::uint32_t> used);
+  /// index.size(): power of two >= 2 * entries.size(); entries.size() = max distinct keys.
+  Status init(Span<std::uint32_t> index, Span<ScratchEntry> entries);
   void reset();
   /// Adds one point; returns the entry or nullptr when the key budget is exhausted.
   ScratchEntry* add(std::uint64_t key, const std::int32_t off_cm[3]);
+  /// Adds one point to the last entry when it has the same key, else to a new
+  /// entry that find() does not see (for input already grouped by key).
+  ScratchEntry* append_run(std::uint64_t key, const std::int32_t off_cm[3]);
   /// True if the key was already present (downsampling use: insert-if-absent).
   bool test_and_set(std::uint64_t key);
   ScratchEntry* find(std::uint64_t key);
   std::uint32_t size() const { return n_used_; }
-  ScratchEntry& entry(std::uint32_t i) { return table_[used_[i]]; }
+  ScratchEntry& entry(std::uint32_t i) { return entries_[i]; }
+  /// Index of an entry returned by add()/append_run().
+  std::uint32_t index_of(const ScratchEntry* e) const { return static_cast<std::uint32_t>(e - entries_.data()); }
 
  private:
   ScratchEntry* slot_for(std::uint64_t key, bool* created);
-  Span<ScratchEntry> table_;
-  Span<std::uint32_t> used_;
+  ScratchEntry* new_entry(std::uint64_t key, std::uint32_t slot);
+  static void accumulate(ScratchEntry* e, const std::int32_t off_cm[3]) {
+    ++e->count;
+    for (int a = 0; a < 3; ++a) e->sum_cm[a] += off_cm[a];
+  }
+  Span<std::uint32_t> index_;  ///< 0 = free, else entry index + 1
+  Span<ScratchEntry> entries_;
   std::uint32_t mask_ = 0;
-  std::uint32_t gen_ = 0;
   std::uint32_t n_used_ = 0;
 };
 

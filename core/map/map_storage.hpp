@@ -21,18 +21,20 @@ struct StaticMapStorage {
   static_assert(kFrames > 0 && kPointsPerFrame > 0, "capacities must be positive");
   static_assert((kGridSlots & (kGridSlots - 1)) == 0 && kGridSlots >= 64, "grid slots: power of two >= 64");
   static constexpr std::uint32_t kScratch = next_pow2(2 * kPointsPerFrame);
-  static constexpr std::uint32_t kDsScratch = kDownsample ? kScratch : 2;
-  static constexpr std::uint32_t kDsUsed = kDownsample ? kPointsPerFrame : 1;
+  static constexpr std::uint32_t kDsIndex = kDownsample ? kScratch : 2;
+  static constexpr std::uint32_t kDsEntries = kDownsample ? kPointsPerFrame : 1;
 
   std::array<FrameRecord, kFrames> frames;
   std::array<PackedPoint, std::size_t{kFrames} * kPointsPerFrame> points;
   std::array<VoxelSlot, kGridSlots> slots;
   std::array<std::uint32_t, kBrickCells> bricks;
   std::array<BrickSlot, kBrickSlots> brick_slots;
-  std::array<ScratchEntry, kScratch> group_table;
-  std::array<std::uint32_t, kPointsPerFrame> group_used;
-  std::array<ScratchEntry, kDsScratch> ds_table;
-  std::array<std::uint32_t, kDsUsed> ds_used;
+  std::array<std::uint32_t, kScratch> group_index;
+  std::array<ScratchEntry, kPointsPerFrame> group_entries;
+  std::array<PackedPoint, kPointsPerFrame> point_scratch;
+  std::array<std::uint32_t, kPointsPerFrame> point_entry;
+  std::array<std::uint32_t, kDsIndex> ds_index;
+  std::array<ScratchEntry, kDsEntries> ds_entries;
 
   MapStorageView view() {
     MapStorageView v;
@@ -42,11 +44,13 @@ struct StaticMapStorage {
     v.slots = Span<VoxelSlot>(slots.data(), slots.size());
     v.bricks = Span<std::uint32_t>(bricks.data(), bricks.size());
     v.brick_slots = Span<BrickSlot>(brick_slots.data(), brick_slots.size());
-    v.group_table = Span<ScratchEntry>(group_table.data(), group_table.size());
-    v.group_used = Span<std::uint32_t>(group_used.data(), group_used.size());
+    v.group_index = Span<std::uint32_t>(group_index.data(), group_index.size());
+    v.group_entries = Span<ScratchEntry>(group_entries.data(), group_entries.size());
+    v.point_scratch = Span<PackedPoint>(point_scratch.data(), point_scratch.size());
+    v.point_entry = Span<std::uint32_t>(point_entry.data(), point_entry.size());
     if (kDownsample) {
-      v.downsample_table = Span<ScratchEntry>(ds_table.data(), ds_table.size());
-      v.downsample_used = Span<std::uint32_t>(ds_used.data(), ds_used.size());
+      v.downsample_index = Span<std::uint32_t>(ds_index.data(), ds_index.size());
+      v.downsample_entries = Span<ScratchEntry>(ds_entries.data(), ds_entries.size());
     }
     return v;
   }

@@ -40,7 +40,37 @@ inline void locate_stored(const Eigen::Vector3d& origin_m, const PackedPoint& pp
 
 /// How far ahead the grid update loops prefetch table slots: each distinct
 /// voxel of a frame is a random access into a table of several MB.
-constexpr std::uint32_t kPrefetchAhead = 8;
+constexpr std::uint32_t kPrefetchAhead = 32;
+
+/// Tangent of the frame's highest beam (returns and no-return directions):
+/// the top of its field of view (beyond-paper (b)). Only rising beams need
+/// the division; sqrt/div per point were a tenth of the insert in perf.
+double max_beam_tan(const LidarFrameInput& in) {
+  double best_sq = -1.0;  // max z^2 / rh^2 over beams with z > 0
+  double best_neg = -1e300;  // max z / rh when no beam rises (not a real sensor, kept exact)
+  const auto upd = [&](const LidarPoint& lp) {
+    const double rh2 = double{lp.x_m} * lp.x_m + double{lp.y_m} * lp.y_m;
+    if (!(rh2 > 1e-6) || !std::isfinite(rh2) || !std::isfinite(lp.z_m)) return;
+    if (lp.z_m > 0.0f) {
+      const double q = double{lp.z_m} * lp.z_m / rh2;
+      if (q > best_sq) best_sq = q;
+    } else if (best_sq < 0.0) {
+      const double t = lp.z_m / std::sqrt(rh2);
+      if (t > best_neg) best_neg = t;
+    }
+  };
+  for (const LidarPoint& lp : in.points) upd(lp);
+  for (const LidarPoint& lp : in.no_return_dirs) upd(lp);
+  return best_sq >= 0.0 ? std::sqrt(best_sq) : best_neg;
+}
+
+/// uz < tan_max * |(ux, uy)| with |(ux, uy)| > 1 mm, without a sqrt where the signs decide.
+inline bool below_top_beam(double ux, double uy, double uz, double tan_max) {
+  const double rh2 = ux * ux + uy * uy;
+  if (!(rh2 > 1e-6)) return false;
+  if (tan_max >= 0.0) return uz <= 0.0 ? (uz < 0.0 || tan_max > 0.0) : uz * uz < tan_max * tan_max * rh2;
+  return uz < tan_max * std::sqrt(rh2);
+}
 
 }  // namespace
 
@@ -57,7 +87,8 @@ Status SlidingWindowMap::init(const MapParams& params, const MapStorageView& s) 
       !(params.unobserved_min_distance_m >= 0.0 && params.unobserved_min_distance_m <= 1000.0)) {
     return Status::kInvalidArgument;
   }
-  if (s.group_table.size() < 2 * std::size_t{s.points_per_frame} || s.group_used.size() != s.points_per_frame) {
+  if (s.group_index.size() < 2 * std::size_t{s.points_per_frame} || s.group_entries.size() != s.points_per_frame ||
+      s.point_scratch.size() != s.points_per_frame || s.point_entry.size() != s.points_per_frame) {
     return Status::kInvalidArgument;
   }
   params_ = params;
@@ -66,12 +97,14 @@ Status SlidingWindowMap::init(const MapParams& params, const MapStorageView& s) 
   if (st != Status::kOk) return st;
   st = ring_.init(s.frames, s.points, s.points_per_frame);
   if (st != Status::kOk) return st;
-  st = group_.init(s.group_table, s.group_used);
+  st = group_.init(s.group_index, s.group_entries);
   if (st != Status::kOk) return st;
+  point_scratch_ = s.point_scratch;
+  point_entry_ = s.point_entry;
   has_downsample_ = false;
   if (params.downsample_m > 0.0) {
-    if (s.downsample_used.size() != s.points_per_frame) return Status::kInvalidArgument;
-    st = downsample_.init(s.downsample_table, s.downsample_used);
+    if (s.downsample_entries.size() != s.points_per_frame) return Status::kInvalidArgument;
+    st = downsample_.init(s.downsample_index, s.downsample_entries);
     if (st != Status::kOk) return st;
     has_downsample_ = true;
   }
@@ -96,7 +129,7 @@ void SlidingWindowMap::group_frame(const FrameRecord& f, Span<const PackedPoint>
     VoxelKey k;
     std::int32_t off[3];
     locate_stored(f.origin_m, pp, inv_voxel_, v, &k, off);
-    group_.add(pack_voxel_key(k), off);  // cannot fail: <= points_per_frame distinct keys
+    group_.append_run(pack_voxel_key(k), off);  // cannot fail: <= points_per_frame runs
   }
 }
 
@@ -156,17 +189,11 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
   // (b) Field-of-view test: the frame's highest beam elevation (as tan), and the
   // map's up direction in the sensor frame, to raise a point by the margin.
   const bool fov_mark = params_.unobserved_outcome && params_.fov_marks_observed_top;
-  double fov_tan_max = -1e300;
-  if (fov_mark) {
-    const auto upd = [&fov_tan_max](const LidarPoint& lp) {
-      const double rh = std::sqrt(double{lp.x_m} * lp.x_m + double{lp.y_m} * lp.y_m);
-      if (rh > 1e-3 && std::isfinite(rh) && std::isfinite(lp.z_m)) fov_tan_max = std::fmax(fov_tan_max, lp.z_m / rh);
-    };
-    for (const LidarPoint& lp : in.points) upd(lp);
-    for (const LidarPoint& lp : in.no_return_dirs) upd(lp);
-  }
+  const double fov_tan_max = fov_mark ? max_beam_tan(in) : -1e300;
   const Eigen::Vector3d raise_s = r.transpose().col(2) * (params_.fov_top_margin_voxels * params_.voxel_size_m);
 
+  // Pass 1: filter, rotate, pack into the scratch frame and group by voxel.
+  std::uint32_t n_kept = 0;
   for (const LidarPoint& lp : in.points) {
     const double x = lp.x_m, y = lp.y_m, z = lp.z_m;
     if (!finite3(x, y, z)) { ++rep.nonfinite; continue; }
@@ -185,29 +212,37 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
       const VoxelKey dk{voxel_index(p.x(), ds_inv), voxel_index(p.y(), ds_inv), voxel_index(p.z(), ds_inv)};
       if (downsample_.test_and_set(pack_voxel_key(dk))) { ++rep.downsampled; continue; }
     }
-    if (rec.point_count >= cap) { ++rep.truncated; continue; }
+    if (n_kept >= cap) { ++rep.truncated; continue; }
     VoxelKey k;
     std::int32_t off[3];
     locate_stored(rec.origin_m, pp, inv_voxel_, params_.voxel_size_m, &k, off);  // exactly what evict will compute
     ScratchEntry* ge = group_.add(pack_voxel_key(k), off);
-    if (fov_mark && ge != nullptr) {
-      const double ux = x + raise_s.x(), uy = y + raise_s.y(), uz = z + raise_s.z();
-      const double rh = std::sqrt(ux * ux + uy * uy);
-      // bit 1: a point with field of view above it; bit 2: a point at the top
-      // beam's edge, i.e. this frame did not see above the voxel.
-      ge->flags |= (rh > 1e-3 && uz < fov_tan_max * rh) ? 2u : 4u;
+    if (ge == nullptr) { ++rep.truncated; continue; }  // unreachable: <= cap distinct keys
+    if (fov_mark) {
+      ge->flags |= below_top_beam(x + raise_s.x(), y + raise_s.y(), z + raise_s.z(), fov_tan_max) ? kScratchFovInside
+                                                                                                : kScratchFovEdge;
     }
-    out[rec.point_count++] = pp;
+    point_entry_[n_kept] = group_.index_of(ge);
+    point_scratch_[n_kept++] = pp;
   }
+  // Pass 2: store the points grouped by voxel (a counting sort by entry), so
+  // evict and the transient pass find each voxel as one run.
+  std::uint32_t start = 0;
+  for (std::uint32_t i = 0; i < group_.size(); ++i) {
+    group_.entry(i).start = start;
+    start += group_.entry(i).count;
+  }
+  for (std::uint32_t i = 0; i < n_kept; ++i) out[group_.entry(point_entry_[i]).start++] = point_scratch_[i];
+  rec.point_count = n_kept;
 
   // One grid update per voxel of the frame.
   for (std::uint32_t i = 0; i < group_.size(); ++i) {
     if (i + kPrefetchAhead < group_.size()) grid_.prefetch(unpack_voxel_key(group_.entry(i + kPrefetchAhead).key));
     ScratchEntry& e = group_.entry(i);
     if (grid_.add(unpack_voxel_key(e.key), e.count, e.sum_cm, seq) != Status::kOk) {
-      e.flags |= 1u;
+      e.flags |= kScratchRefused;
       rep.refused_by_grid += e.count;
-    } else if ((e.flags & 6u) == 2u) {
+    } else if ((e.flags & (kScratchFovInside | kScratchFovEdge)) == kScratchFovInside) {
       // Observed above only if this frame saw no point right above it either
       // (else the column goes on, and that voxel may later be retired as a
       // transient return when the field of view's edge has moved past it).
@@ -219,11 +254,12 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
   if (rep.refused_by_grid > 0) {
     // Full policy: points the grid could not take are not kept either, so
     // evict never removes what was never added.
+    // Each entry's run ends at its start (pass 2 advanced it); runs stay in order.
     std::uint32_t w = 0;
-    for (std::uint32_t i = 0; i < rec.point_count; ++i) {
-      const Eigen::Vector3d p = unpack(rec, out[i]);
-      const ScratchEntry* e = group_.find(pack_voxel_key(key_of(p)));
-      if (e != nullptr && (e->flags & 1u) == 0) out[w++] = out[i];
+    for (std::uint32_t i = 0; i < group_.size(); ++i) {
+      const ScratchEntry& e = group_.entry(i);
+      if ((e.flags & kScratchRefused) != 0) continue;
+      for (std::uint32_t j = e.start - e.count; j < e.start; ++j) out[w++] = out[j];
     }
     rec.point_count = w;
   }

@@ -9,6 +9,8 @@
 //   inside the ego-vehicle box -> dropped; ground (below road plane + band) ->
 //   dropped; optional per-frame voxel downsample; then stored (truncated at the
 //   slot capacity) and counted into the grid. Every drop has its own counter.
+//   A frame's points are stored grouped by voxel (voxels in first-seen order),
+//   so evicting it walks runs instead of hashing every point again.
 //
 // Ground removal: a height band relative to the vehicle's road plane, which is
 // the LiDAR's x-y plane lowered by lidar_height_m. It assumes the LiDAR is
@@ -37,10 +39,12 @@ struct MapStorageView {
   Span<VoxelSlot> slots;               ///< power of two
   Span<std::uint32_t> bricks;          ///< kBrickCells
   Span<BrickSlot> brick_slots;         ///< power of two (occupied bricks, ~ voxels / 20 in streets)
-  Span<ScratchEntry> group_table;      ///< power of two >= 2 * points_per_frame
-  Span<std::uint32_t> group_used;      ///< points_per_frame
-  Span<ScratchEntry> downsample_table; ///< like group_table; may be empty when downsample_m = 0
-  Span<std::uint32_t> downsample_used;
+  Span<std::uint32_t> group_index;     ///< power of two >= 2 * points_per_frame
+  Span<ScratchEntry> group_entries;    ///< points_per_frame
+  Span<PackedPoint> point_scratch;     ///< points_per_frame: a frame's points before grouping by voxel
+  Span<std::uint32_t> point_entry;     ///< points_per_frame: each point's group entry
+  Span<std::uint32_t> downsample_index;   ///< like group_index; may be empty when downsample_m = 0
+  Span<ScratchEntry> downsample_entries;  ///< like group_entries; may be empty when downsample_m = 0
 };
 
 struct InsertReport {
@@ -97,7 +101,8 @@ class SlidingWindowMap {
   }
 
  private:
-  /// Groups the stored points of one frame by voxel into group_.
+  /// The voxels of one stored frame (its points are stored grouped by voxel)
+  /// into group_, as runs: no hashing.
   void group_frame(const FrameRecord& f, Span<const PackedPoint> pts);
   VoxelKey key_of(const Eigen::Vector3d& p_m) const;
   void retire_transient_returns(std::uint32_t seq, InsertReport* report);
@@ -111,6 +116,8 @@ class SlidingWindowMap {
   PointRing ring_;
   FrameScratch group_;
   FrameScratch downsample_;
+  Span<PackedPoint> point_scratch_;
+  Span<std::uint32_t> point_entry_;
   bool has_downsample_ = false;
   std::uint32_t next_seq_ = 1;
   MapStats stats_;

@@ -64,7 +64,9 @@ constexpr std::array<StaticSize, 17> pipeline_static_sizes() {
       {"  hash grid slots", sizeof(Map::slots), false},
       {"  brick torus (kBrickCells counters)", sizeof(Map::bricks), false},
       {"  brick slots", sizeof(Map::brick_slots), false},
-      {"  per-frame grouping table", sizeof(Map::group_table) + sizeof(Map::group_used), false},
+      {"  per-frame grouping (index, entries, point scratch)",
+       sizeof(Map::group_index) + sizeof(Map::group_entries) + sizeof(Map::point_scratch) + sizeof(Map::point_entry),
+       false},
       {"Receive rings (UBX + LiDAR + Xsens + odometry)",
        sizeof(ByteRing<config::kUbxRingBytes>) + sizeof(ByteRing<config::kLidarRingBytes>) +
            sizeof(ByteRing<config::kXsensRingBytes>) + sizeof(ByteRing<config::kOdometryRingBytes>),

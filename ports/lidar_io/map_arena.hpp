@@ -31,8 +31,10 @@ class MapArena {
   std::vector<VoxelSlot> slots_;
   std::vector<std::uint32_t> bricks_;
   std::vector<BrickSlot> brick_slots_;
-  std::vector<ScratchEntry> group_table_;
-  std::vector<std::uint32_t> group_used_;
+  std::vector<std::uint32_t> group_index_;
+  std::vector<ScratchEntry> group_entries_;
+  std::vector<PackedPoint> point_scratch_;
+  std::vector<std::uint32_t> point_entry_;
 };
 
 }  // namespace skyray::ports

@@ -10,6 +10,7 @@
 #include <map>
 #include <random>
 #include <tuple>
+#include <vector>
 
 #include "tests/unit/map/map_fixture.hpp"
 
@@ -39,6 +40,28 @@ std::map<Key, Cell> rebuild(const SlidingWindowMap& map) {
     }
   }
   return g;
+}
+
+template <typename It>
+std::vector<std::tuple<int, int, int>> sorted_cm(It b, It e) {
+  std::vector<std::tuple<int, int, int>> v;
+  for (It it = b; it != e; ++it) v.emplace_back(it->x_cm, it->y_cm, it->z_cm);
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+/// True when no voxel's points are split into two runs.
+bool grouped_by_voxel(const SlidingWindowMap& map, const FrameRecord& rec, Span<const PackedPoint> pts) {
+  const double v = map.voxel_size_m();
+  std::vector<Key> runs;
+  for (const PackedPoint& pp : pts) {
+    const Eigen::Vector3d p = rec.origin_m + 0.01 * Eigen::Vector3d(pp.x_cm, pp.y_cm, pp.z_cm);
+    const Key k{static_cast<std::int32_t>(std::floor(p.x() / v)), static_cast<std::int32_t>(std::floor(p.y() / v)),
+                static_cast<std::int32_t>(std::floor(p.z() / v))};
+    if (runs.empty() || runs.back() != k) runs.push_back(k);
+  }
+  std::sort(runs.begin(), runs.end());
+  return std::adjacent_find(runs.begin(), runs.end()) == runs.end();
 }
 
 /// Compares the live table with the rebuilt one; returns the number of differences.
@@ -170,10 +193,11 @@ TEST(MapProperty, IncrementalGridEqualsRebuildOverRandomSteps) {
       const Span<const PackedPoint> got = fx.map.ring().frame_points(i);
       ASSERT_EQ(got.size(), window[i].pts.size());
       ASSERT_EQ((fx.map.ring().frame(i).origin_m - window[i].t).norm(), 0.0);
-      for (std::size_t j = 0; j < got.size(); ++j) {
-        ASSERT_TRUE(got[j].x_cm == window[i].pts[j].x_cm && got[j].y_cm == window[i].pts[j].y_cm &&
-                    got[j].z_cm == window[i].pts[j].z_cm);
-      }
+      // The same points (the map stores them grouped by voxel, so compare as multisets)...
+      ASSERT_TRUE(sorted_cm(got.begin(), got.end()) == sorted_cm(window[i].pts.begin(), window[i].pts.end()))
+          << "step " << step << " frame " << i;
+      // ...and each voxel's points contiguous: evict walks them as runs.
+      ASSERT_TRUE(grouped_by_voxel(fx.map, fx.map.ring().frame(i), got)) << "step " << step << " frame " << i;
     }
     ASSERT_EQ(compare(fx.map, rebuild(fx.map)), 0) << "step " << step;
     ASSERT_EQ(fx.map.stats().inconsistencies, 0u);
