@@ -95,6 +95,42 @@ bool score_method(const std::string& path, const std::string& method, const std:
   return true;
 }
 
+/// sim/nlos_observed.csv `t,sat,observed,...` (written by skyray sim): (time key, sat) -> observed.
+bool read_observed_labels(const std::string& path, std::map<std::pair<long long, int>, bool>* out, std::string* err) {
+  std::ifstream f(path);
+  if (!f) {
+    *err = path + ": cannot open";
+    return false;
+  }
+  std::string line;
+  long no = 0;
+  while (std::getline(f, line)) {
+    ++no;
+    const std::vector<std::string> w = split_csv(line);
+    if (no == 1) {
+      if (w.size() < 3 || w[0] != "t" || w[1] != "sat" || w[2] != "observed") {
+        *err = path + ":1: expected header starting 't,sat,observed'";
+        return false;
+      }
+      continue;
+    }
+    if (line.empty()) continue;
+    double t = 0;
+    SatId sat;
+    if (w.size() < 3 || !parse_real(w[0], &t) || !parse_sat_id(w[1].c_str(), static_cast<int>(w[1].size()), &sat) ||
+        (w[2] != "0" && w[2] != "1")) {
+      *err = path + ":" + std::to_string(no) + ": expected 't,sat,observed' with observed 0 or 1";
+      return false;
+    }
+    (*out)[{time_key(t), sat.index()}] = w[2] == "1";
+  }
+  if (no == 0) {
+    *err = path + ": empty file (expected header 't,sat,observed')";
+    return false;
+  }
+  return true;
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -163,8 +199,16 @@ bool evaluate_run(const std::string& dataset_dir, const std::string& run_dir, Ev
     }
   }
   for (int b = 0; b < 3; ++b) {
-    out->map_bins[b].lo_deg = 30.0 * b;
-    out->map_bins[b].hi_deg = 30.0 * (b + 1);
+    for (ElevationBinScore* e : {&out->map_bins[b], &out->observed_bins[b], &out->observed_map_bins[b]}) {
+      e->lo_deg = 30.0 * b;
+      e->hi_deg = 30.0 * (b + 1);
+    }
+  }
+  std::map<std::pair<long long, int>, bool> observed;
+  const std::string observed_path = cfg.root + "/sim/nlos_observed.csv";
+  if (file_exists(observed_path)) {
+    if (!read_observed_labels(observed_path, &observed, err)) return false;
+    out->has_observed = true;
   }
   std::ifstream f(run_dir + "/sats.csv");
   std::string line;
@@ -196,6 +240,15 @@ bool evaluate_run(const std::string& dataset_dir, const std::string& run_dir, Ev
     score_verdict(true_nlos, est_nlos, &out->bins[b]);
     const bool map_nlos = est_nlos && residual_only.find({time_key(t), sat.index()}) == residual_only.end();
     score_verdict(true_nlos, map_nlos, &out->map_bins[b]);
+    if (true_nlos && out->has_observed) {
+      const auto ob = observed.find({time_key(t), sat.index()});
+      if (ob != observed.end() && ob->second) {
+        score_verdict(true, est_nlos, &out->observed_bins[b]);
+        score_verdict(true, map_nlos, &out->observed_map_bins[b]);
+      } else {
+        ++out->nlos_labelled_unobserved;
+      }
+    }
     double est = 0;
     if (cls == "NLOS_CORRECTED" && true_nlos && it->second->has_delay && it->second->delay_m > 0.0 &&
         parse_real(w[6], &est)) {
@@ -275,6 +328,31 @@ bool write_report(const EvalResult& r, const std::string& dir, std::string* err)
     md += std::string("\nBy the LiDAR map alone (the CR-WLS residual test's extra de-weightings counted as LOS):\n\n") +
           table_head;
     add_bins(r.map_bins);
+  }
+  js += "  ],\n  \"nlos_detection_observed\": [\n";
+  if (r.has_observed) {
+    md += "\n## NLOS blocked inside the space the LiDAR observed (sim/nlos_observed.csv)\n\n"
+          "| elevation | NLOS blocked in observed space | detected | detection rate | by the map alone |\n"
+          "|---|---:|---:|---:|---:|\n";
+    long long n = 0, d = 0, dm = 0;
+    for (int k = 0; k < 3; ++k) {
+      const ElevationBinScore& e = r.observed_bins[k];
+      const ElevationBinScore& m = r.observed_map_bins[k];
+      n += e.true_nlos, d += e.detected, dm += m.detected;
+      std::snprintf(b, sizeof b, "| %.0f-%.0f deg | %lld | %lld | %.1f %% | %.1f %% |\n", e.lo_deg, e.hi_deg, e.true_nlos,
+                    e.detected, 100.0 * e.detection_rate(), 100.0 * m.detection_rate());
+      md += b;
+      std::snprintf(b, sizeof b,
+                    "    {\"lo_deg\": %.0f, \"hi_deg\": %.0f, \"true_nlos\": %lld, \"detected\": %lld, \"detection_rate\": %.4f, "
+                    "\"detected_map\": %lld, \"detection_rate_map\": %.4f}%s\n",
+                    e.lo_deg, e.hi_deg, e.true_nlos, e.detected, e.detection_rate(), m.detected, m.detection_rate(),
+                    k < 2 ? "," : "");
+      js += b;
+    }
+    std::snprintf(b, sizeof b, "| all | %lld | %lld | %.1f %% | %.1f %% |\n\nNLOS blocked outside it (above the top beam, beyond range or hidden): %lld.\n",
+                  n, d, n > 0 ? 100.0 * static_cast<double>(d) / static_cast<double>(n) : 0.0,
+                  n > 0 ? 100.0 * static_cast<double>(dm) / static_cast<double>(n) : 0.0, r.nlos_labelled_unobserved);
+    md += b;
   }
   std::snprintf(b, sizeof b,
                 "\nSatellite-epochs matched to a truth label: %lld.\n\n## NLOS delay (NLOS_CORRECTED vs true reflected delay)\n\n"

@@ -31,6 +31,13 @@ struct EvalResult {
   /// marked `residual` count as LOS); has_map_bins when that file exists.
   ElevationBinScore map_bins[3];
   bool has_map_bins = false;
+  /// Detection among the NLOS whose direct ray is blocked inside the space the
+  /// LiDAR observed (the simulator's sim/nlos_observed.csv; issue 5's >= 90 %
+  /// item): all verdicts, and the map's alone. Only true_nlos/detected are used.
+  ElevationBinScore observed_bins[3];
+  ElevationBinScore observed_map_bins[3];
+  bool has_observed = false;
+  long long nlos_labelled_unobserved = 0;  ///< matched NLOS the file marks as blocked outside observed space
   long long matched_sats = 0;  ///< sats.csv rows with a known nlos.csv label
   long long delay_pairs = 0;   ///< NLOS_CORRECTED rows whose truth is reflected with a delay
   double delay_err_median_m = 0, delay_err_mean_m = 0, delay_abs_err_median_m = 0;

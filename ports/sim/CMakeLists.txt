@@ -14,6 +14,7 @@ add_library(skyray_sim STATIC
   lidar_sim.cpp
   velodyne_pcap_writer.cpp
   signal_path.cpp
+  lidar_coverage.cpp
   pose_sensors.cpp
   xsens_stream_writer.cpp
   gnss_sim.cpp

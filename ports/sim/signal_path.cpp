@@ -75,8 +75,12 @@ SignalPath trace_signal(const Scene& scene, const std::vector<ConvexPrism>& dyna
   if (hit_ok) {
     out.block_height_m = hit.t * u.z();
     out.blocker_id = hit.object != nullptr ? hit.object->id : -1;
+    out.blocker_moving = hit.kind == ObjectKind::kBus;
+    out.blocker_kind = hit.kind;
+    out.block_point_enu = antenna_enu + hit.t * u;
   } else {
     out.block_height_m = 0.0;  // GJK touched a face the exact clip grazes: treat as blocked at the antenna
+    out.block_point_enu = antenna_enu;
   }
 
   std::vector<int> near;

@@ -27,6 +27,9 @@ struct SignalPath {
   double delay_m = 0.0;              ///< extra path length vs the direct ray
   double block_height_m = 0.0;       ///< above the antenna, where the direct ray first enters an object (NaN if los)
   int blocker_id = -1;               ///< first object hit by the direct ray
+  bool blocker_moving = false;       ///< that object is a bus
+  ObjectKind blocker_kind = ObjectKind::kGround;
+  Eigen::Vector3d block_point_enu = Eigen::Vector3d::Zero();  ///< where the direct ray first enters it (if not los)
   int reflector_id = -1;
   int reflector_face = -1;
   Eigen::Vector3d reflection_point = Eigen::Vector3d::Zero();  ///< or the diffraction edge point

@@ -14,6 +14,7 @@
 #include "ports/rinex/rinex_nav_reader.hpp"
 #include "ports/sim/city_builder.hpp"
 #include "ports/sim/gnss_sim.hpp"
+#include "ports/sim/lidar_coverage.hpp"
 #include "ports/sim/lidar_sim.hpp"
 #include "ports/sim/pose_sensors.hpp"
 #include "ports/sim/rinex_obs_writer.hpp"
@@ -87,6 +88,34 @@ bool write_nlos_csv(const std::string& path, const std::vector<GnssEpoch>& epoch
       else
         std::fprintf(f, "%.3f,%s,0,%.4f,%s,%.3f\n", ep.rx_time.to_seconds(), name, se.path.delay_m,
                      path_kind_name(se.path.kind), se.path.block_height_m);
+    }
+  }
+  return std::fclose(f) == 0;
+}
+
+/// sim/nlos_observed.csv: for every tracked NLOS signal, whether the point where
+/// its direct ray is first blocked was inside the space the LiDAR observed
+/// (lidar_coverage.hpp). Not part of the dataset format: an evaluation aid that
+/// `skyray eval` reads when present.
+bool write_nlos_observed_csv(const std::string& path, const std::vector<GnssEpoch>& epochs, const Scene& scene,
+                             const VehicleRig& rig, const LidarModel& model) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) return false;
+  std::fprintf(f, "t,sat,observed,blocker,distance_m,height_m\n");
+  QueryScratch scratch;
+  scene.make_scratch(&scratch);
+  const CoverageOptions opt;
+  for (const GnssEpoch& ep : epochs) {
+    for (const SatEpoch& se : ep.sats) {
+      if (!se.tracked || se.path.kind == PathKind::kLos) continue;
+      char name[4];
+      se.sat.to_rinex(name);
+      const bool obs = point_observed_by_lidar(scene, rig, model, ep.t_s, se.path.block_point_enu,
+                                               se.path.blocker_moving, opt, &scratch);
+      // blocker: the object kind; distance/height of the blocking point from the antenna (horizontal / up).
+      const Eigen::Vector3d rel = se.path.block_point_enu - se.antenna_enu;
+      std::fprintf(f, "%.3f,%s,%d,%s,%.2f,%.2f\n", ep.rx_time.to_seconds(), name, obs ? 1 : 0,
+                   object_kind_name(se.path.blocker_kind), rel.head<2>().norm(), rel.z());
     }
   }
   return std::fclose(f) == 0;
@@ -313,8 +342,9 @@ bool run_sim(const SimOptions& opt, SimSummary* summary, std::string* err) {
     const std::vector<GnssEpoch> epochs = simulate_gnss(scene, rig, nav, gc);
     const Eigen::Vector3d approx = enu_to_ecef(antenna_enu(scene.ego, rig, 0.0), origin);
     if (!write_rinex_obs((out / "gnss/obs.rnx").string(), epochs, gs.systems, approx, 1.0 / gc.rate_hz) ||
-        !write_nlos_csv((out / "truth/nlos.csv").string(), epochs)) {
-      *err = opt.out_dir + ": cannot write gnss/obs.rnx or truth/nlos.csv";
+        !write_nlos_csv((out / "truth/nlos.csv").string(), epochs) ||
+        !write_nlos_observed_csv((out / "sim/nlos_observed.csv").string(), epochs, scene, rig, model)) {
+      *err = opt.out_dir + ": cannot write gnss/obs.rnx, truth/nlos.csv or sim/nlos_observed.csv";
       return false;
     }
     // The nav files the obs needs (copied into the dataset, never into the repo).

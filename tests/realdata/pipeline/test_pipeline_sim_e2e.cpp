@@ -108,6 +108,16 @@ TEST_F(PipelineSimE2e, CrWlsBeatsWlsAndLowSatellitesAreDetected) {
   EXPECT_LT(sky.map_bins[0].false_alarm_rate(), 0.16);
   EXPECT_LT(sky.map_bins[1].false_alarm_rate(), 0.18);
   EXPECT_LT(sky.map_bins[2].false_alarm_rate(), 0.02);
+  // Issue 5: >= 90 % of the NLOS whose direct ray is blocked inside the space
+  // the LiDAR observed (the simulator's sim/nlos_observed.csv), by the map alone.
+  ASSERT_TRUE(sky.has_observed);
+  long long obs_nlos = 0, obs_det = 0;
+  for (const auto& b : sky.observed_map_bins) obs_nlos += b.true_nlos, obs_det += b.detected;
+  std::printf("[skyray map] NLOS blocked in observed space: %lld, detected %.1f %%; blocked outside it: %lld\n", obs_nlos,
+              obs_nlos > 0 ? 100.0 * static_cast<double>(obs_det) / static_cast<double>(obs_nlos) : 0.0,
+              sky.nlos_labelled_unobserved);
+  EXPECT_GT(obs_nlos, 30);
+  EXPECT_GE(obs_det, 0.90 * static_cast<double>(obs_nlos));
   // Where a reflector was found, the delay must match the simulator's path geometry.
   EXPECT_GT(sky.delay_pairs, 30);
   EXPECT_LT(sky.delay_abs_err_median_m, 1.0);

@@ -31,7 +31,8 @@ void put(const std::string& path, const std::string& text) {
   f << text;
 }
 
-TEST(EvalReport, HandComputedErrorsAndDetectionBins) {
+/// The hand-made dataset and run folder of the header comment; returns its root.
+std::string write_hand_dataset() {
   const std::string root = "/tmp/skyray_pipe_eval_" + std::to_string(getpid());
   std::filesystem::remove_all(root);
   std::filesystem::create_directories(root + "/run");
@@ -59,6 +60,11 @@ TEST(EvalReport, HandComputedErrorsAndDetectionBins) {
       "100.000,G06,10,80,45,BELOW_MASK,,0\n"              // not classified: ignored
       "100.000,G07,10,80,45,NLOS_DEWEIGHTED,,0.1\n"       // unknown truth: ignored
       "100.000,G08,10,80,45,LOS,,0.1\n");                 // no truth row: ignored
+  return root;
+}
+
+TEST(EvalReport, HandComputedErrorsAndDetectionBins) {
+  const std::string root = write_hand_dataset();
   EvalResult r;
   std::string err;
   ASSERT_TRUE(evaluate_run(root, root + "/run", &r, &err)) << err;
@@ -88,6 +94,44 @@ TEST(EvalReport, HandComputedErrorsAndDetectionBins) {
   EXPECT_EQ(s.rfind("<svg", 0), 0u);
   EXPECT_NE(s.find("<polyline"), std::string::npos);
   EXPECT_NE(s.find("</svg>"), std::string::npos);
+  std::filesystem::remove_all(root);
+}
+
+// sim/nlos_observed.csv: G01 (detected, 0-30) and G02 (missed, 0-30) blocked
+// inside observed space, G05 (60-90) outside it; G01 came from the residual
+// test, so the map alone detected none.
+TEST(EvalReport, DetectionInsideObservedSpace) {
+  const std::string root = write_hand_dataset();
+  std::filesystem::create_directories(root + "/sim");
+  put(root + "/sim/nlos_observed.csv",
+      "t,sat,observed,blocker,distance_m,height_m\n100.000,G01,1,building,20,4\n100.000,G02,1,building,30,9\n"
+      "100.000,G05,0,building,15,40\n");
+  put(root + "/run/sats_source.csv", "t,sat,source\n100.000,G01,residual\n");
+  EvalResult r;
+  std::string err;
+  ASSERT_TRUE(evaluate_run(root, root + "/run", &r, &err)) << err;
+  ASSERT_TRUE(r.has_observed);
+  EXPECT_EQ(r.observed_bins[0].true_nlos, 2);
+  EXPECT_EQ(r.observed_bins[0].detected, 1);
+  EXPECT_EQ(r.observed_map_bins[0].detected, 0);
+  EXPECT_EQ(r.observed_bins[2].true_nlos, 0);
+  EXPECT_EQ(r.nlos_labelled_unobserved, 1);
+  ASSERT_TRUE(write_report(r, root + "/report", &err)) << err;
+  std::ifstream js(root + "/report/report.json");
+  const std::string text((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"nlos_detection_observed\": [\n    {\"lo_deg\": 0, \"hi_deg\": 30, \"true_nlos\": 2, \"detected\": 1"),
+            std::string::npos);
+
+  // Bad label files are refused with the file and line, never half-read.
+  put(root + "/sim/nlos_observed.csv", "t,sat,observed\n100.000,G01,yes\n");
+  EXPECT_FALSE(evaluate_run(root, root + "/run", &r, &err));
+  EXPECT_NE(err.find("nlos_observed.csv:2"), std::string::npos) << err;
+  put(root + "/sim/nlos_observed.csv", "");
+  EXPECT_FALSE(evaluate_run(root, root + "/run", &r, &err));
+  EXPECT_NE(err.find("empty"), std::string::npos) << err;
+  put(root + "/sim/nlos_observed.csv", "time,sat\n");
+  EXPECT_FALSE(evaluate_run(root, root + "/run", &r, &err));
+  EXPECT_NE(err.find(":1:"), std::string::npos) << err;
   std::filesystem::remove_all(root);
 }
 
