@@ -19,7 +19,7 @@ int run_usage(const char* msg) {
   if (msg != nullptr) std::fprintf(stderr, "skyray run: %s\n", msg);
   std::fprintf(stderr,
                "usage: skyray run <dataset-dir> [--methods all|wls,wls-ne,r-wls,cr-wls] [--odometry file|builtin]\n"
-               "                  [--mode skyray|paper] [--nlos-oracle nlos.csv] [--config params.yaml] --out <run-dir>\n"
+               "                  [--mode skyray|paper] [--nlos-oracle nlos.csv [--nlos-oracle-delays]] [--config params.yaml] --out <run-dir>\n"
                "                  [--lidar-time-offset-s S] [--prior-offset-m E,N,U]   (faults, experiments)\n");
   return 2;
 }
@@ -74,6 +74,7 @@ int run_run(int argc, char** argv) {
     else if (a == "--mode" && has_value) mode = argv[++i];
     else if (a == "--methods" && has_value) methods = argv[++i];
     else if (a == "--nlos-oracle" && has_value) opt.nlos_oracle = argv[++i];
+    else if (a == "--nlos-oracle-delays") opt.oracle_corrects_delays = true;
     else if (a == "--config" && has_value) config = argv[++i];
     else if (a == "--lidar-time-offset-s" && has_value) {
       if (!parse_number(argv[++i], &opt.lidar_time_offset_s)) return run_usage("--lidar-time-offset-s takes seconds");
@@ -88,6 +89,7 @@ int run_run(int argc, char** argv) {
     else return run_usage("one dataset folder only");
   }
   if (opt.dataset_dir.empty()) return run_usage("needs a dataset folder");
+  if (opt.oracle_corrects_delays && opt.nlos_oracle.empty()) return run_usage("--nlos-oracle-delays needs --nlos-oracle");
   if (opt.out_dir.empty()) return run_usage("--out is required");
   if (mode == "paper") opt.params = PipelineParams::paper_mode();
   else if (mode == "skyray") opt.params = PipelineParams::skyray_mode();
@@ -144,7 +146,7 @@ int run_run(int argc, char** argv) {
   return 0;
 }
 
-SKYRAY_REGISTER_COMMAND("run", "run <dataset-dir> [--methods all|wls,wls-ne,r-wls,cr-wls] [--odometry file|builtin] [--mode skyray|paper] [--nlos-oracle nlos.csv] [--config params.yaml] [--lidar-time-offset-s S] [--prior-offset-m E,N,U] --out <run-dir>", run_run);
+SKYRAY_REGISTER_COMMAND("run", "run <dataset-dir> [--methods all|wls,wls-ne,r-wls,cr-wls] [--odometry file|builtin] [--mode skyray|paper] [--nlos-oracle nlos.csv [--nlos-oracle-delays]] [--config params.yaml] [--lidar-time-offset-s S] [--prior-offset-m E,N,U] --out <run-dir>", run_run);
 
 }  // namespace skyray::cli
 #endif

@@ -1,6 +1,7 @@
 #include "ports/report/run_driver.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sys/stat.h>
 
 #include <chrono>
@@ -38,15 +39,26 @@ bool fail_with(std::string* err, const ParseError& e) {
 }
 
 /// Oracle labels of one epoch from sorted nlos.csv rows (time within 0.5 s).
-void oracle_labels(const std::vector<NlosTruthRow>& rows, std::size_t* cursor, const ObsEpoch& ep,
+/// correct_delays: a blocked row with a true delay removes it from every
+/// pseudorange of the satellite, which then counts as clear (the delay oracle).
+void oracle_labels(const std::vector<NlosTruthRow>& rows, std::size_t* cursor, bool correct_delays, ObsEpoch* ep,
                    OracleLabel* labels) {
-  const double t = ep.time.to_seconds();
+  const double t = ep->time.to_seconds();
   while (*cursor < rows.size() && rows[*cursor].t_s < t - 0.5) ++*cursor;
-  for (int i = 0; i < ep.n; ++i) labels[i] = OracleLabel::kUnknown;
+  const NlosTruthRow* match[kMaxObsPerEpoch] = {};
   for (std::size_t k = *cursor; k < rows.size() && rows[k].t_s <= t + 0.5; ++k)
-    for (int i = 0; i < ep.n; ++i)
-      if (rows[k].sat == ep.sats[i].sat && rows[k].los >= 0)
-        labels[i] = rows[k].los == 1 ? OracleLabel::kClear : OracleLabel::kBlocked;
+    for (int i = 0; i < ep->n; ++i)
+      if (rows[k].sat == ep->sats[i].sat && rows[k].los >= 0) match[i] = &rows[k];  // the last row wins
+  for (int i = 0; i < ep->n; ++i) {
+    const NlosTruthRow* row = match[i];
+    labels[i] = row == nullptr ? OracleLabel::kUnknown : row->los == 1 ? OracleLabel::kClear : OracleLabel::kBlocked;
+    if (row != nullptr && correct_delays && row->los == 0 && row->has_delay && std::isfinite(row->delay_m) &&
+        row->delay_m > 0.0) {
+      for (SignalObs& s : ep->sats[i].sig)
+        if (s.pr_m != 0.0) s.pr_m -= row->delay_m;
+      labels[i] = OracleLabel::kClear;
+    }
+  }
 }
 
 /// --odometry builtin: every sweep through core/registration before the epoch
@@ -218,7 +230,7 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
     }
     Span<const OracleLabel> lab;
     if (!oracle.empty()) {
-      oracle_labels(oracle, &oracle_cursor, *epoch, labels.data());
+      oracle_labels(oracle, &oracle_cursor, opt.oracle_corrects_delays, epoch.get(), labels.data());
       lab = Span<const OracleLabel>(labels.data(), static_cast<std::size_t>(epoch->n));
     }
     pipeline->process_epoch(*epoch, view, lab, out.get());

@@ -20,6 +20,11 @@ struct RunOptions {
   MapCapacity capacity;
   bool methods[4] = {true, true, true, true};  ///< indexed by Method
   std::string nlos_oracle;                     ///< nlos.csv replacing the map's decision; empty = off
+  /// With nlos_oracle: NLOS rows with a true delay are also corrected by it and
+  /// then used as LOS (`--nlos-oracle-delays`): the bound of perfect detection
+  /// and perfect correction. Every method sees the corrected pseudoranges, so
+  /// compare its CR-WLS with the WLS of a normal run.
+  bool oracle_corrects_delays = false;
   OdometrySource odometry = OdometrySource::kAuto;
   /// A known clock offset of the LiDAR stream: frame time t is taken as
   /// t - lidar_time_offset_s (cli.md `--lidar-time-offset-s`) [s].

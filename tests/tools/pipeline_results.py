@@ -2,7 +2,9 @@
 """Issue-5 evaluation of the LiDAR-aided pipeline on simulated drives.
 
 For every preset and seed: simulate (cached), `skyray run` in skyray mode, paper
-mode and with the truth labels (--nlos-oracle), `skyray eval` each, and print a
+mode, with the truth labels (--nlos-oracle) and in skyray mode with the true
+poses (`truthpose`: noise-free AHRS and odometry, to show what the simulator's
+odometry drift and AHRS heading bias cost), `skyray eval` each, and print a
 markdown section with the per-seed and pooled figures the issue asks for.
 
   tests/tools/pipeline_results.py [--build build] [--presets medium,deep]
@@ -18,7 +20,7 @@ import shutil
 import subprocess
 import sys
 
-MODES = [("skyray", []), ("paper", ["--mode", "paper"]), ("oracle", None)]
+MODES = [("skyray", []), ("paper", ["--mode", "paper"]), ("oracle", None), ("truthpose", [])]
 
 
 def run(cmd, log):
@@ -34,6 +36,45 @@ def evaluate(sky, ds, out_dir, extra):
         run([sky, "eval", ds, out_dir, "--out", os.path.join(out_dir, "rep")], out_dir + ".eval.log")
     with open(os.path.join(out_dir, "rep", "report.json")) as f:
         return json.load(f)
+
+
+def ensure_observed_labels(sky, ds, preset, seed, duration_s):
+    """Datasets simulated before sim/nlos_observed.csv existed get it from a GNSS-only rerun (same seed, same signals)."""
+    label = os.path.join(ds, "sim", "nlos_observed.csv")
+    if os.path.exists(label):
+        return
+    tmp = ds + "-labels"
+    shutil.rmtree(tmp, ignore_errors=True)
+    run([sky, "sim", preset, "--seed", seed, "--duration-s", str(duration_s), "--no-lidar", "--out", tmp], tmp + ".log")
+    with open(os.path.join(tmp, "truth", "nlos.csv")) as f1, open(os.path.join(ds, "truth", "nlos.csv")) as f2:
+        if f1.read() != f2.read():
+            sys.exit(f"pipeline_results: {ds}: the GNSS-only rerun gives other signals; resimulate the dataset")
+    os.makedirs(os.path.join(ds, "sim"), exist_ok=True)
+    shutil.copy(os.path.join(tmp, "sim", "nlos_observed.csv"), label)
+    shutil.rmtree(tmp, ignore_errors=True)
+
+
+def truth_pose_view(sky, ds, preset, seed, duration_s):
+    """The dataset with noise-free attitude.csv and poses.tum (a pose-only noise-free simulation of the same drive)."""
+    poses = ds + "-poses"
+    view = ds + "-truthpose-view"
+    if not os.path.exists(os.path.join(poses, "odom", "poses.tum")):
+        run([sky, "sim", preset, "--seed", seed, "--duration-s", str(duration_s), "--no-lidar", "--no-gnss",
+             "--no-noise", "--out", poses], poses + ".log")
+    shutil.rmtree(view, ignore_errors=True)
+    os.makedirs(view)
+    for d in ("gnss", "lidar", "truth", "sim"):
+        os.symlink(os.path.join(ds, d), os.path.join(view, d))
+    for d in ("ahrs", "odom"):
+        os.symlink(os.path.join(poses, d), os.path.join(view, d))
+    shutil.copy(os.path.join(ds, "dataset.yaml"), os.path.join(view, "dataset.yaml"))
+    return view
+
+
+def observed_detection(rep):
+    """(NLOS blocked inside observed space, detected by the map alone) over all bins."""
+    bins = rep.get("nlos_detection_observed") or []
+    return sum(b["true_nlos"] for b in bins), sum(b["detected_map"] for b in bins)
 
 
 def pct(x):
@@ -62,7 +103,7 @@ def main():
     ap.add_argument("--work", default=None)
     ap.add_argument("--out", default="-")
     ap.add_argument("--keep-datasets", action="store_true")
-    ap.add_argument("--modes", default="skyray,paper,oracle")
+    ap.add_argument("--modes", default="skyray,paper,oracle,truthpose")
     a = ap.parse_args()
     modes = [m for m in MODES if m[0] in a.modes.split(",")]
     sky = os.path.abspath(os.path.join(a.build, "skyray"))
@@ -76,16 +117,19 @@ def main():
             ds = os.path.join(work, f"{preset}-s{seed}-{a.duration_s}s")
             if not os.path.exists(os.path.join(ds, "dataset.yaml")):
                 run([sky, "sim", preset, "--seed", seed, "--duration-s", str(a.duration_s), "--out", ds], ds + ".sim.log")
+            ensure_observed_labels(sky, ds, preset, seed, a.duration_s)
             for mode, extra in modes:
                 if extra is None:
                     extra = ["--nlos-oracle", os.path.join(ds, "truth", "nlos.csv")]
-                rep = evaluate(sky, ds, os.path.join(work, f"{preset}-s{seed}-{a.duration_s}s-{mode}"), extra)
+                src = truth_pose_view(sky, ds, preset, seed, a.duration_s) if mode == "truthpose" else ds
+                rep = evaluate(sky, src, os.path.join(work, f"{preset}-s{seed}-{a.duration_s}s-{mode}"), extra)
                 per[mode].append(rep)
                 m = rep["methods"]
                 w, c = m["wls"], m["cr-wls"]
                 total = {(b["lo_deg"], b["hi_deg"]): b for b in rep["nlos_detection"]}
                 # The map's own verdicts when the run marked residual-test de-weightings.
                 bins = {(b["lo_deg"], b["hi_deg"]): b for b in (rep.get("nlos_detection_map") or rep["nlos_detection"])}
+                on, od = observed_detection(rep)
                 tdet = lambda lo, hi: total[(lo, hi)]["detection_rate"] if total[(lo, hi)]["true_nlos"] else None
                 det = lambda lo, hi: bins[(lo, hi)]["detection_rate"] if bins[(lo, hi)]["true_nlos"] else None
                 far = lambda lo, hi: bins[(lo, hi)]["false_alarm_rate"] if bins[(lo, hi)]["true_los"] else None
@@ -95,22 +139,26 @@ def main():
                     f"{c['median_2d_m'] / w['median_2d_m']:.3f} | {pct(c['availability'])} | "
                     f"{pct(det(0, 30))} / {pct(far(0, 30))} | {pct(det(30, 60))} / {pct(far(30, 60))} | "
                     f"{pct(det(60, 90))} / {pct(far(60, 90))} | "
-                    f"{pct(tdet(0, 30))}, {pct(tdet(30, 60))}, {pct(tdet(60, 90))} | {rep['delay']['pairs']} | "
+                    f"{pct(tdet(0, 30))}, {pct(tdet(30, 60))}, {pct(tdet(60, 90))} | "
+                    f"{pct(od / on if on else None)} of {on} | {rep['delay']['pairs']} | "
                     f"{rep['delay']['median_abs_error_m']:.2f} |")
             if not a.keep_datasets:
-                shutil.rmtree(ds, ignore_errors=True)
+                for d in (ds, ds + "-poses", ds + "-truthpose-view"):
+                    shutil.rmtree(d, ignore_errors=True)
         lines.append(f"### `{preset}`, {a.duration_s} s, seeds {a.seeds}")
         lines.append("")
         lines.append("| seed | run | WLS mean | R-WLS mean | CR-WLS mean | CR/WLS | WLS median | CR-WLS median | "
                      "CR/WLS median | avail. | map det. / FA 0-30° | map det. / FA 30-60° | map det. / FA 60-90° | "
-                     "det. with residual test | delay pairs | median abs delay err [m] |")
-        lines.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|---|---:|---:|")
+                     "det. with residual test | map det. of NLOS blocked in observed space | delay pairs | "
+                     "median abs delay err [m] |")
+        lines.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|---|---|---:|---:|")
         lines += rows
         lines.append("")
         lines.append("Pooled over the seeds (the map's detection / false alarm per elevation bin; CR-WLS / WLS mean of the per-seed means):")
         lines.append("")
-        lines.append("| run | CR/WLS mean | CR/WLS median | 0-30° | 30-60° | 60-90° | gain vs oracle gain |")
-        lines.append("|---|---:|---:|---|---|---|---:|")
+        lines.append("| run | CR/WLS mean | CR/WLS median | 0-30° | 30-60° | 60-90° | observed-space det. | "
+                     "gain vs oracle gain |")
+        lines.append("|---|---:|---:|---|---|---|---|---:|")
         gain = {}
         for mode, _ in modes:
             reps = per[mode]
@@ -124,13 +172,14 @@ def main():
             for k in ((0, 30), (30, 60), (60, 90)):
                 n, d, los, fa = b.get(k, [0, 0, 0, 0])
                 cells.append(f"{pct(d / n if n else None)} / {pct(fa / los if los else None)} ({n} NLOS, {los} LOS)")
-            og = gain.get("oracle")
-            rel = "-" if mode == "oracle" else None
+            on = sum(observed_detection(r)[0] for r in reps)
+            od = sum(observed_detection(r)[1] for r in reps)
             lines.append(f"| {mode} | {cm / wm:.3f} | {cmed / wmed:.3f} | {cells[0]} | {cells[1]} | {cells[2]} | "
-                         f"{{rel_{mode}}} |")
+                         f"{pct(od / on if on else None)} of {on} | {{rel_{mode}}} |")
         og = gain.get("oracle", 0.0)
         lines = [l.replace("{rel_skyray}", f"{gain.get('skyray', 0.0) / og:.2f}" if og > 0 else "-")
                  .replace("{rel_paper}", f"{gain.get('paper', 0.0) / og:.2f}" if og > 0 else "-")
+                 .replace("{rel_truthpose}", f"{gain.get('truthpose', 0.0) / og:.2f}" if og > 0 else "-")
                  .replace("{rel_oracle}", "1.00" if og > 0 else "-") for l in lines]
         lines.append("")
     text = "\n".join(lines) + "\n"

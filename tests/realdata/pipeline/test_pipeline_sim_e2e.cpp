@@ -57,12 +57,14 @@ class PipelineSimE2e : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(root_); }
 
-  ports::EvalResult run_and_eval(const std::string& name, const PipelineParams& p, const std::string& oracle = "") {
+  ports::EvalResult run_and_eval(const std::string& name, const PipelineParams& p, const std::string& oracle = "",
+                                 bool oracle_delays = false) {
     ports::RunOptions ro;
     ro.dataset_dir = root_ + "/data";
     ro.out_dir = root_ + "/" + name;
     ro.params = p;
     ro.nlos_oracle = oracle;
+    ro.oracle_corrects_delays = oracle_delays;
     ports::RunSummary rs;
     std::string err;
     EXPECT_TRUE(ports::run_dataset(ro, &rs, &err)) << err;
@@ -135,6 +137,17 @@ TEST_F(PipelineSimE2e, CrWlsBeatsWlsAndLowSatellitesAreDetected) {
     EXPECT_EQ(b.detected, b.true_nlos);
     EXPECT_EQ(b.false_alarms, 0);
   }
+  // The delay oracle (true delays removed, then used as LOS): what perfect
+  // detection and correction would give, the bound for CR-WLS. Only code
+  // noise and LOS multipath remain (0.3 m here against WLS's 3.5 m).
+  const ports::EvalResult delays =
+      run_and_eval("oracle-delays", PipelineParams::skyray_mode(), root_ + "/data/truth/nlos.csv", true);
+  const ports::MethodScore* cr_delays = find(delays, "cr-wls");
+  ASSERT_NE(cr_delays, nullptr);
+  EXPECT_EQ(cr_delays->with_truth, wls->with_truth);
+  EXPECT_LT(cr_delays->mean_m, 0.25 * wls->mean_m);
+  EXPECT_LT(cr_delays->mean_m, cr->mean_m);
+  for (const auto& b : delays.bins) EXPECT_EQ(b.detected, 0);  // corrected signals are used, and reported, as LOS
 }
 
 }  // namespace
