@@ -4,7 +4,10 @@
 For every preset and seed: simulate (cached), `skyray run` in skyray mode, paper
 mode, with the truth labels (--nlos-oracle) and in skyray mode with the true
 poses (`truthpose`: noise-free AHRS and odometry, to show what the simulator's
-odometry drift and AHRS heading bias cost), `skyray eval` each, and print a
+odometry drift and AHRS heading bias cost) and the delay oracle (`delays`: true
+labels and true delays, --nlos-oracle-delays: the bound of perfect correction;
+its WLS column is the skyray run's, since every method of that run sees the
+corrected pseudoranges), `skyray eval` each, and print a
 markdown section with the per-seed and pooled figures the issue asks for.
 
   tests/tools/pipeline_results.py [--build build] [--presets medium,deep]
@@ -20,7 +23,7 @@ import shutil
 import subprocess
 import sys
 
-MODES = [("skyray", []), ("paper", ["--mode", "paper"]), ("oracle", None), ("truthpose", [])]
+MODES = [("skyray", []), ("paper", ["--mode", "paper"]), ("oracle", None), ("truthpose", []), ("delays", None)]
 
 
 def run(cmd, log):
@@ -103,7 +106,7 @@ def main():
     ap.add_argument("--work", default=None)
     ap.add_argument("--out", default="-")
     ap.add_argument("--keep-datasets", action="store_true")
-    ap.add_argument("--modes", default="skyray,paper,oracle,truthpose")
+    ap.add_argument("--modes", default="skyray,paper,oracle,truthpose,delays")
     a = ap.parse_args()
     modes = [m for m in MODES if m[0] in a.modes.split(",")]
     sky = os.path.abspath(os.path.join(a.build, "skyray"))
@@ -121,11 +124,15 @@ def main():
             for mode, extra in modes:
                 if extra is None:
                     extra = ["--nlos-oracle", os.path.join(ds, "truth", "nlos.csv")]
+                    if mode == "delays":
+                        extra = extra + ["--nlos-oracle-delays"]
                 src = truth_pose_view(sky, ds, preset, seed, a.duration_s) if mode == "truthpose" else ds
                 rep = evaluate(sky, src, os.path.join(work, f"{preset}-s{seed}-{a.duration_s}s-{mode}"), extra)
                 per[mode].append(rep)
                 m = rep["methods"]
                 w, c = m["wls"], m["cr-wls"]
+                if mode == "delays" and per.get("skyray"):
+                    w = per["skyray"][-1]["methods"]["wls"]  # this run's own WLS used corrected pseudoranges
                 total = {(b["lo_deg"], b["hi_deg"]): b for b in rep["nlos_detection"]}
                 # The map's own verdicts when the run marked residual-test de-weightings.
                 bins = {(b["lo_deg"], b["hi_deg"]): b for b in (rep.get("nlos_detection_map") or rep["nlos_detection"])}
@@ -162,9 +169,10 @@ def main():
         gain = {}
         for mode, _ in modes:
             reps = per[mode]
-            wm = sum(r["methods"]["wls"]["mean_2d_m"] for r in reps) / len(reps)
+            wreps = per["skyray"] if mode == "delays" and per.get("skyray") else reps
+            wm = sum(r["methods"]["wls"]["mean_2d_m"] for r in wreps) / len(wreps)
             cm = sum(r["methods"]["cr-wls"]["mean_2d_m"] for r in reps) / len(reps)
-            wmed = sum(r["methods"]["wls"]["median_2d_m"] for r in reps) / len(reps)
+            wmed = sum(r["methods"]["wls"]["median_2d_m"] for r in wreps) / len(wreps)
             cmed = sum(r["methods"]["cr-wls"]["median_2d_m"] for r in reps) / len(reps)
             gain[mode] = wm - cm
             b = pooled_bins(reps)
@@ -177,7 +185,8 @@ def main():
             lines.append(f"| {mode} | {cm / wm:.3f} | {cmed / wmed:.3f} | {cells[0]} | {cells[1]} | {cells[2]} | "
                          f"{pct(od / on if on else None)} of {on} | {{rel_{mode}}} |")
         og = gain.get("oracle", 0.0)
-        lines = [l.replace("{rel_skyray}", f"{gain.get('skyray', 0.0) / og:.2f}" if og > 0 else "-")
+        lines = [l.replace("{rel_delays}", f"{gain.get('delays', 0.0) / og:.2f}" if og > 0 else "-")
+                 .replace("{rel_skyray}", f"{gain.get('skyray', 0.0) / og:.2f}" if og > 0 else "-")
                  .replace("{rel_paper}", f"{gain.get('paper', 0.0) / og:.2f}" if og > 0 else "-")
                  .replace("{rel_truthpose}", f"{gain.get('truthpose', 0.0) / og:.2f}" if og > 0 else "-")
                  .replace("{rel_oracle}", "1.00" if og > 0 else "-") for l in lines]

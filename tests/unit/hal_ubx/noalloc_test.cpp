@@ -1,6 +1,5 @@
-// No heap use while decoding: this binary replaces the global operator new
-// (and, outside sanitizer builds, malloc/calloc/realloc via glibc's
-// __libc_* entry points) with counting versions, builds the decoder first,
+// No heap use while decoding: tests/common/alloc_counter.hpp counts operator
+// new and malloc in this binary; the test builds the decoder first,
 // then feeds every fixture and a stream of encoded ephemeris subframes.
 #include <gtest/gtest.h>
 
@@ -15,64 +14,13 @@
 #include "hal/ubx/ubx_decoder.hpp"
 #include "hal/ubx/ubx_writer.hpp"
 #include "hal/nmea/nmea_writer.hpp"
+#include "tests/common/alloc_counter.hpp"
 #include "tests/unit/hal_ubx/test_files.hpp"
 
-// The replacement operators pair new with malloc and delete with free on purpose.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-
 namespace {
-std::atomic<long> g_allocs{0};
-std::atomic<bool> g_counting{false};
-void note() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
-}
+using skyray::test::g_allocations;
+std::atomic<bool>& g_counting = skyray::test::g_alloc_counting;
 }  // namespace
-
-void* operator new(std::size_t n) {
-  note();
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  note();
-  return std::malloc(n ? n : 1);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return operator new(n, std::nothrow); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-
-#if !defined(__SANITIZE_ADDRESS__) && !defined(__has_feature)
-#define SKYRAY_HOOK_MALLOC 1
-#elif defined(__has_feature)
-#if !__has_feature(address_sanitizer)
-#define SKYRAY_HOOK_MALLOC 1
-#endif
-#endif
-
-#if defined(SKYRAY_HOOK_MALLOC) && defined(__GLIBC__)
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* malloc(std::size_t n) {
-  note();
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t a, std::size_t b) {
-  note();
-  return __libc_calloc(a, b);
-}
-void* realloc(void* p, std::size_t n) {
-  note();
-  return __libc_realloc(p, n);
-}
-}
-#endif
 
 namespace skyray::hal {
 namespace {
@@ -138,14 +86,14 @@ TEST(NoAlloc, DecodingRealAndEncodedStreamsDoesNotAllocate) {
   CountingSink sink;
   auto* dec = new UbxDecoder(&sink);  // init may allocate; decoding may not
   char nmea[kNmeaMaxSentence + 1];
-  g_allocs = 0;
+  g_allocations = 0;
   g_counting = true;
   for (std::size_t i = 0; i < stream.size(); i += 7) dec->feed(stream.data() + i, std::min<std::size_t>(7, stream.size() - i));
   GgaFields g;
   g.lat_deg = 22.3;
   const bool nmea_ok = write_gga(g, NmeaFormat{}, nmea, sizeof nmea).ok();
   g_counting = false;
-  EXPECT_EQ(g_allocs.load(), 0);
+  EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_TRUE(nmea_ok);
   EXPECT_EQ(sink.epochs, 14);
   EXPECT_EQ(sink.eph, 3);
@@ -153,15 +101,15 @@ TEST(NoAlloc, DecodingRealAndEncodedStreamsDoesNotAllocate) {
   g_counting = true;
   std::vector<int>* v = new std::vector<int>(10);
   g_counting = false;
-  EXPECT_GE(g_allocs.load(), 1);
+  EXPECT_GE(g_allocations.load(), 1);
   delete v;
-#if defined(SKYRAY_HOOK_MALLOC) && defined(__GLIBC__)
-  // And so is a plain malloc (this build hooks the C allocator too).
-  const long before = g_allocs.load();
+#if defined(SKYRAY_COUNTS_MALLOC)
+  // And so is a plain malloc.
+  const long before = g_allocations.load();
   g_counting = true;
   void* raw = std::malloc(16);
   g_counting = false;
-  EXPECT_EQ(g_allocs.load(), before + 1);
+  EXPECT_EQ(g_allocations.load(), before + 1);
   std::free(raw);
 #endif
   delete dec;

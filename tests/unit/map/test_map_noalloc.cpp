@@ -1,92 +1,24 @@
 // Done-when 6: zero heap allocations after init in insert, evict, carve,
-// march and sweep. This binary replaces malloc/calloc/realloc/free (glibc's
-// __libc_* underneath) and every operator new, and counts calls while armed
-// (under ASan it counts through the sanitizer's allocator hook instead).
+// march and sweep, counted by tests/common/alloc_counter.hpp (malloc and
+// operator new; through the sanitizer's hook under ASan).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+#include "tests/common/alloc_counter.hpp"
 #include "tests/unit/map/map_fixture.hpp"
-
-namespace {
-std::atomic<bool> g_armed{false};
-std::atomic<long> g_allocs{0};
-void note() {
-  if (g_armed.load(std::memory_order_relaxed)) g_allocs.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-#if defined(__SANITIZE_ADDRESS__)
-// Under ASan the allocator is the sanitizer's: count through its hook instead
-// of replacing malloc (which would bypass the instrumentation).
-extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
-                                                         void (*free_hook)(const volatile void*));
-namespace {
-void asan_malloc_hook(const volatile void*, std::size_t) { note(); }
-void asan_free_hook(const volatile void*) {}
-const int g_hooks_installed = __sanitizer_install_malloc_and_free_hooks(asan_malloc_hook, asan_free_hook);
-}  // namespace
-#else
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-extern "C" void __libc_free(void*);
-
-extern "C" void* malloc(std::size_t n) {
-  note();
-  return __libc_malloc(n);
-}
-extern "C" void* calloc(std::size_t a, std::size_t b) {
-  note();
-  return __libc_calloc(a, b);
-}
-extern "C" void* realloc(void* p, std::size_t n) {
-  note();
-  return __libc_realloc(p, n);
-}
-extern "C" void free(void* p) { __libc_free(p); }
-
-void* operator new(std::size_t n) {
-  note();
-  void* p = __libc_malloc(n == 0 ? 1 : n);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  note();
-  return __libc_malloc(n == 0 ? 1 : n);
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return operator new(n, std::nothrow); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
-#endif
 
 namespace skyray::test {
 namespace {
-
-struct Armed {
-  Armed() {
-    g_allocs = 0;
-    g_armed = true;
-  }
-  ~Armed() { g_armed = false; }
-};
 
 TEST(MapNoAlloc, HookCountsAllocations) {
   // The hook itself must see an allocation, or the zero below proves nothing.
   long seen = 0;
   {
-    Armed a;
+    AllocationScope a;
     auto* p = new int(3);
     delete p;
     void* q = std::malloc(16);
     std::free(q);
-    seen = g_allocs;
+    seen = g_allocations;
   }
   EXPECT_EQ(seen, 2);
 }
@@ -112,14 +44,14 @@ TEST(MapNoAlloc, InsertEvictCarveMarchSweepDoNotAllocate) {
   long after_insert = -1, after_march = -1;
   std::uint32_t nlos = 0, found = 0;
   {
-    Armed a;
+    AllocationScope a;
     for (const ScanFrame& f : frames) {
       const InsertReport r = fx.map.insert_frame(f.input());  // evicts from the 5th frame on
       EXPECT_NE(r.status, Status::kInvalidArgument);
     }
     fx.map.evict_oldest();
     fx.map.carve_frame(frames[0].input(), 99, nullptr);
-    after_insert = g_allocs;
+    after_insert = g_allocations;
     RayMarcher m(fx.map);
     for (double az = 0; az < 360; az += 10) {
       for (double el : {10.0, 30.0, 60.0}) {
@@ -127,7 +59,7 @@ TEST(MapNoAlloc, InsertEvictCarveMarchSweepDoNotAllocate) {
         if (r.outcome != RayOutcome::kLos) ++nlos;
       }
     }
-    after_march = g_allocs;
+    after_march = g_allocations;
     for (double az = 0; az < 360; az += 45) {
       const ReflectorResult rr = search_reflector(m, fx.map, antenna, Eigen::Matrix3d::Identity(), deg(az), deg(15),
                                                   Span<ReflectorCandidate>(cands, 64));
@@ -136,7 +68,7 @@ TEST(MapNoAlloc, InsertEvictCarveMarchSweepDoNotAllocate) {
   }
   EXPECT_EQ(after_insert, 0);
   EXPECT_EQ(after_march, 0);
-  EXPECT_EQ(g_allocs.load(), 0);
+  EXPECT_EQ(g_allocations.load(), 0);
   // The work was real: the canyon blocks rays and offers reflectors.
   EXPECT_GT(nlos, 10u);
   EXPECT_GT(found, 0u);
