@@ -74,19 +74,27 @@ inline bool below_top_beam(double ux, double uy, double uz, double tan_max) {
 
 }  // namespace
 
-Status SlidingWindowMap::init(const MapParams& params, const MapStorageView& s) {
-  if (!(params.voxel_size_m >= 0.05 && params.voxel_size_m <= 2.0)) return Status::kInvalidArgument;
-  if (!(params.max_range_m > params.min_range_m && params.max_range_m <= 300.0 && params.min_range_m >= 0.0)) {
-    return Status::kInvalidArgument;
-  }
-  if (!(params.step_m > 0.0 && params.max_distance_m > 0.0 && params.azimuth_res_deg > 0.0)) {
-    return Status::kInvalidArgument;
-  }
+const char* map_params_problem(const MapParams& p) {
+  if (!(p.voxel_size_m >= 0.05 && p.voxel_size_m <= 2.0)) return "map.voxel_size_m must be in [0.05, 2] m";
+  if (!(p.min_range_m >= 0.0)) return "map.min_range_m must be >= 0";
+  if (!(p.max_range_m > p.min_range_m && p.max_range_m <= 300.0)) return "map.max_range_m must be in (min_range_m, 300] m";
+  if (!(p.step_m > 0.0)) return "map.step_m must be > 0";
+  if (!(p.max_distance_m > 0.0)) return "map.max_distance_m must be > 0";
+  if (!(p.azimuth_res_deg > 0.0)) return "map.azimuth_res_deg must be > 0";
+  if (p.max_probe == 0) return "map.max_probe must be > 0";
+  if (!(p.max_load > 0.0 && p.max_load <= 1.0)) return "map.max_load must be in (0, 1]";
   // (b) knobs: NaN would silently switch a rule off (every comparison false).
-  if (!(params.fov_top_margin_voxels >= 0.0 && params.fov_top_margin_voxels <= 64.0) ||
-      !(params.unobserved_min_distance_m >= 0.0 && params.unobserved_min_distance_m <= 1000.0)) {
-    return Status::kInvalidArgument;
+  if (!(p.fov_top_margin_voxels >= 0.0 && p.fov_top_margin_voxels <= 64.0)) {
+    return "map.fov_top_margin_voxels must be in [0, 64]";
   }
+  if (!(p.unobserved_min_distance_m >= 0.0 && p.unobserved_min_distance_m <= 1000.0)) {
+    return "map.unobserved_min_distance_m must be in [0, 1000] m";
+  }
+  return nullptr;
+}
+
+Status SlidingWindowMap::init(const MapParams& params, const MapStorageView& s) {
+  if (map_params_problem(params) != nullptr) return Status::kInvalidArgument;
   if (s.group_index.size() < 2 * std::size_t{s.points_per_frame} || s.group_entries.size() != s.points_per_frame ||
       s.point_scratch.size() != s.points_per_frame || s.point_entry.size() != s.points_per_frame) {
     return Status::kInvalidArgument;

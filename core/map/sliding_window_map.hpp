@@ -76,6 +76,9 @@ struct MapStats {
   std::uint64_t inconsistencies = 0;  ///< evict found a voxel missing: must stay 0 (tested)
 };
 
+/// Why init() would refuse these parameters (the field and its valid range), or nullptr.
+const char* map_params_problem(const MapParams& params);
+
 class SlidingWindowMap {
  public:
   Status init(const MapParams& params, const MapStorageView& storage);

@@ -7,11 +7,17 @@
 
 namespace skyray {
 
+const char* pipeline_params_problem(const PipelineParams& p) {
+  if (!(p.k_w > 0.0 && p.k_w <= 1.0)) return "k_w must be in (0, 1]";
+  if (!(p.max_delay_m > 0.0)) return "max_delay_m must be > 0";
+  return map_params_problem(p.map);
+}
+
 Status NlosPipeline::init(const PipelineParams& params, const MapStorageView& storage,
                           const PipelineSensors& sensors) {
   params_ = params;
   sensors_ = sensors;
-  if (!(params.k_w > 0.0) || !(params.k_w <= 1.0) || !(params.max_delay_m > 0.0)) return Status::kInvalidArgument;
+  if (pipeline_params_problem(params) != nullptr) return Status::kInvalidArgument;
   const Status s = map_.init(params.map, storage);
   if (s != Status::kOk) return s;
   for (SppSolver& solver : solvers_) solver = SppSolver(params.spp);

@@ -80,6 +80,10 @@ struct EpochOutput {
   std::uint32_t n_corrections_rejected = 0;  ///< corrected satellites turned de-weighted by the residual check
 };
 
+/// Why init() would refuse these parameters (the field, `map.` fields
+/// included, and its valid range), or nullptr when they are valid.
+const char* pipeline_params_problem(const PipelineParams& params);
+
 class NlosPipeline {
  public:
   Status init(const PipelineParams& params, const MapStorageView& storage, const PipelineSensors& sensors);

@@ -144,7 +144,8 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
   auto pipeline = std::make_unique<NlosPipeline>();
   const Status st = pipeline->init(opt.params, arena.view(), sensors);
   if (st != Status::kOk) {
-    *err = std::string("pipeline parameters rejected: ") + to_string(st);
+    const char* why = pipeline_params_problem(opt.params);
+    *err = std::string("pipeline parameters rejected: ") + (why != nullptr ? why : to_string(st));
     return false;
   }
   summary->voxel_slots = pipeline->map().grid().capacity();

@@ -1,6 +1,8 @@
 // Done-when 7: bad input has defined, documented behaviour (docs/map.md "Bad input").
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include <cmath>
 #include <limits>
 
@@ -154,6 +156,22 @@ TEST(MapBadInput, InitRejectsBadCapacitiesAndParams) {
   EXPECT_EQ(map.init(p, st->view()), Status::kInvalidArgument);
   p.unobserved_min_distance_m = std::nan("");
   EXPECT_EQ(map.init(p, st->view()), Status::kInvalidArgument);
+}
+
+TEST(MapBadInput, RejectedParamsNameTheirField) {
+  MapParams p;
+  EXPECT_EQ(map_params_problem(p), nullptr);
+  p.voxel_size_m = std::nan("");
+  ASSERT_NE(map_params_problem(p), nullptr);
+  EXPECT_NE(std::string(map_params_problem(p)).find("map.voxel_size_m"), std::string::npos);
+  p = MapParams();
+  p.fov_top_margin_voxels = -1.0;
+  ASSERT_NE(map_params_problem(p), nullptr);
+  EXPECT_NE(std::string(map_params_problem(p)).find("map.fov_top_margin_voxels"), std::string::npos);
+  p = MapParams();
+  p.max_load = 1.5;
+  ASSERT_NE(map_params_problem(p), nullptr);
+  EXPECT_NE(std::string(map_params_problem(p)).find("map.max_load"), std::string::npos);
 }
 
 }  // namespace

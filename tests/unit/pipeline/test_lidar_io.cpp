@@ -2,6 +2,8 @@
 // and the pipeline YAML, against hand-written files.
 #include <gtest/gtest.h>
 
+#include "core/pipeline/nlos_pipeline.hpp"
+
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -138,6 +140,19 @@ TEST(TrackReaders, FramesAttitudeTumAndNlos) {
   EXPECT_FALSE(read_nlos_csv(bad, &n, &err));
   EXPECT_EQ(err.field, "sat");
   for (const auto& f : {frames, att, tum, back, nlos, bad}) std::remove(f.c_str());
+}
+
+TEST(PipelineConfig, RejectedParamsNameTheirField) {
+  PipelineParams p = PipelineParams::skyray_mode();
+  EXPECT_EQ(pipeline_params_problem(p), nullptr);
+  EXPECT_EQ(pipeline_params_problem(PipelineParams::paper_mode()), nullptr);
+  p.k_w = 0.0;
+  ASSERT_NE(pipeline_params_problem(p), nullptr);
+  EXPECT_EQ(std::string(pipeline_params_problem(p)).rfind("k_w", 0), 0u);
+  p = PipelineParams::skyray_mode();
+  p.map.step_m = -1.0;  // a YAML value the parser passes on: init names it
+  ASSERT_NE(pipeline_params_problem(p), nullptr);
+  EXPECT_EQ(std::string(pipeline_params_problem(p)).rfind("map.step_m", 0), 0u);
 }
 
 TEST(PipelineConfig, ModeOverridesAndUnknownKeys) {
