@@ -46,6 +46,9 @@ class RayMarcher {
     params_.voxel_size_m = map.params().voxel_size_m;  // geometry always follows the map
   }
   const MapParams& params() const { return params_; }
+  /// Shortens (or restores) D_thres of this marcher: the reflector sweep cuts
+  /// rays that can no longer win without copying the whole MapParams per ray.
+  void set_max_distance_m(double d_m) { params_.max_distance_m = d_m; }
   const SlidingWindowMap& map() const { return *map_; }
   /// Marches from origin (map frame) along dir (map frame; renormalised when
   /// |dir| is within 1e-3 of 1, else kInvalidArgument). If profile is not

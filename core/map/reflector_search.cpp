@@ -61,7 +61,7 @@ ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowM
   const bool keep_all = !out.empty();
   const double reach_m = 2.0 * std::sqrt(3.0) * prm.voxel_size_m;
   const bool fit_each = keep_all || prm.reflector_rule == ReflectorRule::kSpecular;
-  MapParams limited_prm = prm;
+  RayMarcher sweep(map, prm);  // one copy of the parameters; D_thres shortened per ray below
   double best_d = 1e300;
   std::uint32_t best_i = 0;
   // Ties go to the lower azimuth index, so the visiting order below cannot change the winner.
@@ -73,8 +73,7 @@ ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowM
     if (prm.require_facing && std::cos(az_deg * kDegToRad - sat_az_rad) > 0.0) return;
     const Eigen::Vector3d dir = (r_map_enu * enu_direction(az_deg * kDegToRad, sat_el_rad)).normalized();
     const bool prune = !keep_all && res.found && best_d + reach_m < prm.max_distance_m;
-    limited_prm.max_distance_m = prune ? best_d + reach_m : prm.max_distance_m;
-    const RayMarcher sweep(map, limited_prm);
+    sweep.set_max_distance_m(prune ? best_d + reach_m : prm.max_distance_m);
     const MarchResult hit = sweep.march_from(antenna, dir, prm.start_offset_m, prm.march_mode, {});
     if (hit.outcome != RayOutcome::kNlos) return;
     ++res.blocked_rays;
