@@ -40,7 +40,7 @@ inline void locate_stored(const Eigen::Vector3d& origin_m, const PackedPoint& pp
 
 /// How far ahead the grid update loops prefetch table slots: each distinct
 /// voxel of a frame is a random access into a table of several MB.
-constexpr std::uint32_t kPrefetchAhead = 32;
+constexpr std::uint32_t kPrefetchAhead = 8;
 
 /// Tangent of the frame's highest beam (returns and no-return directions):
 /// the top of its field of view (beyond-paper (b)). Only rising beams need
