@@ -10,6 +10,12 @@ namespace skyray {
 const char* pipeline_params_problem(const PipelineParams& p) {
   if (!(p.k_w > 0.0 && p.k_w <= 1.0)) return "k_w must be in (0, 1]";
   if (!(p.max_delay_m > 0.0)) return "max_delay_m must be > 0";
+  if (!(p.los_residual_limit_m >= 0.0 && std::isfinite(p.los_residual_limit_m)))
+    return "los_residual_limit_m must be >= 0 (0 = off)";
+  if (!(p.nlos_clear_residual_m >= 0.0 && std::isfinite(p.nlos_clear_residual_m)))
+    return "nlos_clear_residual_m must be >= 0 (0 = off)";
+  if (!(p.nlos_clear_min_freedom > 0.0 && p.nlos_clear_min_freedom <= 1.0))
+    return "nlos_clear_min_freedom must be in (0, 1]";
   return map_params_problem(p.map);
 }
 
@@ -144,7 +150,7 @@ void NlosPipeline::classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx
 Status NlosPipeline::process_epoch(const ObsEpoch& epoch, const NavView& nav, Span<const OracleLabel> oracle,
                                    EpochOutput* out) {
   out->status = Status::kOk;
-  out->n_nlos = out->n_corrected = out->n_corrections_rejected = 0;
+  out->n_nlos = out->n_corrected = out->n_corrections_rejected = out->n_residual_cleared = 0;
   out->n_usable = 0;
   out->faults = EpochFaults();
   out->map_age_s = -1.0;
@@ -173,7 +179,7 @@ Status NlosPipeline::process_epoch(const ObsEpoch& epoch, const NavView& nav, Sp
   }
   out->faults.few_sats = out->n_usable < params_.min_redundant_sats;
   for (int m = 1; m < kNumMethods; ++m) solve_method(static_cast<Method>(m), epoch, nav, out);
-  if (params_.validate_corrections) validate_corrections(epoch, nav, out);
+  if (params_.validate_corrections) validate_corrections(epoch, nav, !oracle.empty(), out);
   for (int m = 0; m < kNumMethods; ++m)
     for (std::size_t i = 0; i < n; ++i)
       out->sats[i].weight[m] = out->sol[m].sats[i].use == SatUse::kUsed ? out->sol[m].sats[i].weight : 0.0;
@@ -188,7 +194,8 @@ Status NlosPipeline::process_epoch(const ObsEpoch& epoch, const NavView& nav, Sp
   return out->status;
 }
 
-void NlosPipeline::validate_corrections(const ObsEpoch& epoch, const NavView& nav, EpochOutput* out) {
+void NlosPipeline::validate_corrections(const ObsEpoch& epoch, const NavView& nav, bool labels_given,
+                                        EpochOutput* out) {
   // Beyond the paper: a reflector the map found is only a hypothesis. With the
   // CR-WLS fix, a corrected pseudorange whose residual r is below -delay/2 sits
   // closer to the geometry uncorrected (|r + delay| < |r|): the correction made it
@@ -199,6 +206,11 @@ void NlosPipeline::validate_corrections(const ObsEpoch& epoch, const NavView& na
   if (!cr.converged) return;
   const std::size_t n = static_cast<std::size_t>(out->n);
   bool changed = false;
+  std::uint32_t n_los_used = 0;  // map-LOS satellites in the fix, before the tests below
+  for (std::size_t i = 0; i < n; ++i)
+    if ((out->sats[i].cls == SatClass::kLos || out->sats[i].cls == SatClass::kLosDefault) &&
+        cr.sats[i].use == SatUse::kUsed)
+      ++n_los_used;
   for (std::size_t i = 0; i < n; ++i) {
     SatVerdict& v = out->sats[i];
     if (v.cls != SatClass::kNlosCorrected || cr.sats[i].use != SatUse::kUsed) continue;
@@ -222,6 +234,29 @@ void NlosPipeline::validate_corrections(const ObsEpoch& epoch, const NavView& na
       if (cr.sats[i].residual_m > params_.los_residual_limit_m) {
         v.cls = SatClass::kNlosDeweighted;
         v.residual_flagged = true;
+        changed = true;
+      }
+    }
+  }
+  // The converse test: a de-weighted satellite whose range agrees with the fix of
+  // the others. r / (1 - h) is its leave-one-out residual (SppSatInfo::leverage);
+  // a rejected correction is judged on its uncorrected range (+ delay). Truth
+  // labels (--nlos-oracle) are never overruled.
+  if (params_.nlos_clear_residual_m > 0.0 && !refused && !labels_given && n_los_used >= params_.nlos_clear_min_los) {
+    for (std::size_t i = 0; i < n; ++i) {
+      SatVerdict& v = out->sats[i];
+      const SppSatInfo& s = cr.sats[i];
+      if (v.cls != SatClass::kNlosDeweighted || v.residual_flagged || s.use != SatUse::kUsed) continue;
+      const double freedom = 1.0 - s.leverage;
+      if (!(freedom >= params_.nlos_clear_min_freedom)) continue;
+      const double loo_m = s.residual_m / freedom + (v.correction_rejected ? v.delay_m : 0.0);
+      if (loo_m < params_.nlos_clear_residual_m) {
+        v.cls = SatClass::kLos;
+        v.residual_cleared = true;
+        v.has_delay = false;
+        v.delay_m = 0.0;
+        --out->n_nlos;
+        ++out->n_residual_cleared;
         changed = true;
       }
     }

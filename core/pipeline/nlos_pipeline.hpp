@@ -51,6 +51,9 @@ struct SatVerdict {
   /// (PipelineParams::validate_corrections): cls became kNlosDeweighted.
   bool correction_rejected = false;
   bool residual_flagged = false;  ///< called LOS by the map, de-weighted by the CR-WLS residual test
+  /// Called NLOS (de-weighted) by the map, LOS by the CR-WLS leave-one-out residual
+  /// (PipelineParams::nlos_clear_residual_m): cls became kLos.
+  bool residual_cleared = false;
   double weight[kNumMethods] = {0, 0, 0, 0};  ///< weight used by each method (0 = not used)
 };
 
@@ -78,6 +81,7 @@ struct EpochOutput {
   SppSolution sol[kNumMethods];
   std::uint32_t n_nlos = 0, n_corrected = 0;
   std::uint32_t n_corrections_rejected = 0;  ///< corrected satellites turned de-weighted by the residual check
+  std::uint32_t n_residual_cleared = 0;      ///< map NLOS verdicts the residual check turned LOS (not in n_nlos)
 };
 
 /// Why init() would refuse these parameters (the field, `map.` fields
@@ -107,7 +111,7 @@ class NlosPipeline {
  private:
   void classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx_ecef_m, Span<const OracleLabel> oracle,
                 EpochOutput* out);
-  void validate_corrections(const ObsEpoch& epoch, const NavView& nav, EpochOutput* out);
+  void validate_corrections(const ObsEpoch& epoch, const NavView& nav, bool labels_given, EpochOutput* out);
   /// Adjusts every measurement for method m from the current classes and solves it.
   void solve_method(Method m, const ObsEpoch& epoch, const NavView& nav, EpochOutput* out);
 

@@ -54,6 +54,21 @@ struct PipelineParams {
   /// ... applied only when CR-WLS used at least this many satellites (3 position +
   /// up to 3 clock states, so >= 2 redundant measurements) [-].
   std::uint32_t los_residual_min_used = 8;
+  /// With validate_corrections: a satellite the map called NLOS and de-weighted
+  /// (no reflector, or a rejected correction) is LOS again when its leave-one-out
+  /// CR-WLS residual, uncorrected, is below this. NLOS only lengthens a range; one
+  /// that agrees with the others within a few metres was not reflected, or by so
+  /// little that full weight does no harm. Most such verdicts are the
+  /// unobserved-space rule's (b) guesses over roofs the LiDAR never saw. 0 = off [m].
+  double nlos_clear_residual_m = 3.0;
+  /// ... applied only when at least this many map-LOS satellites are in the fix:
+  /// in a deep canyon the fix is itself made of reflected ranges and a small
+  /// residual means nothing (docs/pipeline.md step 6 has the measurements) [-].
+  std::uint32_t nlos_clear_min_los = 10;
+  /// ... and only when the fix leaves at least this share of the range's own
+  /// error in its residual (1 - leverage): a range the others cannot check has a
+  /// small residual whatever its error [-].
+  double nlos_clear_min_freedom = 0.3;
   /// Solver options shared by the four methods (goGPS weighting, Wen's R-WLS curve).
   SppOptions spp;
 
@@ -77,6 +92,7 @@ struct PipelineParams {
     p.k_w = 0.75;
     p.validate_corrections = false;
     p.los_residual_limit_m = 0.0;
+    p.nlos_clear_residual_m = 0.0;
     return p;
   }
 };

@@ -179,6 +179,7 @@ Status SppSolver::estimate(const ObsEpoch& epoch, const NavView& nav, Span<const
       info.residual_m = 0.0;
       info.variance_m2 = 0.0;
       info.weight = 0.0;
+      info.leverage = 0.0;
       info.azel = AzEl{};
       if (i + 1 < n && epoch.sats[i + 1].sat == so.sat) {
         // RTKLIB rejects both copies of a duplicated satellite.
@@ -187,7 +188,7 @@ Status SppSolver::estimate(const ObsEpoch& epoch, const NavView& nav, Span<const
         ++i;
         continue;
       }
-      const SatCache& c = cache_[i];
+      SatCache& c = cache_[i];
       if (!c.ok || c.svh < 0) {
         info.use = SatUse::kNoEphemeris;
         continue;
@@ -289,6 +290,8 @@ Status SppSolver::estimate(const ObsEpoch& epoch, const NavView& nav, Span<const
       info.use = SatUse::kUsed;
       info.residual_m = v;
       info.variance_m2 = var;
+      c.los_unit = e;
+      c.clock_state = k;
       info.weight = 1.0 / var;
       ++ns;
     }
@@ -314,6 +317,14 @@ Status SppSolver::estimate(const ObsEpoch& epoch, const NavView& nav, Span<const
       out->time = add_s(epoch.time, -x(3) / kSpeedOfLight_mps);
       const StateMat q = chol.inverse();
       out->pos_cov_m2 = q.topLeftCorner<3, 3>();
+      for (int i = 0; i < n; ++i) {
+        SppSatInfo& si = out->sats[i];
+        if (si.use != SatUse::kUsed) continue;
+        StateVec h = StateVec::Zero();
+        h.head<3>() = -cache_[i].los_unit;
+        h(3 + cache_[i].clock_state) = 1.0;
+        si.leverage = h.dot(q * h) / si.variance_m2;
+      }
       out->chi_square = vv;
       out->dof = nv - kNumStates;
       AzEl used_azel[kMaxObsPerEpoch];

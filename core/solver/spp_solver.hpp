@@ -71,6 +71,10 @@ struct SppSatInfo {
   double residual_m = 0.0;   ///< prefit-at-solution residual (observed - modelled)
   double variance_m2 = 0.0;
   double weight = 0.0;       ///< 1 / variance actually used
+  /// Diagonal of the hat matrix, h_ii = w_i g_i^T (G^T W G)^-1 g_i in [0, 1]: the
+  /// share of its own error the fix absorbs. residual_m / (1 - leverage) is the
+  /// leave-one-out residual, the range error against a fix made without it.
+  double leverage = 0.0;
   Eigen::Vector3d sat_pos_ecef_m = Eigen::Vector3d::Zero();
   SatUse use = SatUse::kNoEphemeris;
 };
@@ -119,6 +123,8 @@ class SppSolver {
     Eigen::Vector3d pos = Eigen::Vector3d::Zero();
     Eigen::Vector3d vel = Eigen::Vector3d::Zero();
     double clock_s = 0.0, drift_sps = 0.0, var_m2 = 0.0;
+    Eigen::Vector3d los_unit = Eigen::Vector3d::Zero();  ///< receiver-to-satellite, last iteration
+    int clock_state = 0;                                 ///< index of its receiver clock state
     int svh = -1;
     bool ok = false;
   };

@@ -55,6 +55,12 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
         return fail(err, name, line, key, "system letters from G,R,E,C,J (e.g. G,C)");
     } else if (key == "los_residual_limit_m") {
       if (!get(v, name, key, &params->los_residual_limit_m, err)) return false;
+    } else if (key == "nlos_clear_residual_m") {
+      if (!get(v, name, key, &params->nlos_clear_residual_m, err)) return false;
+    } else if (key == "nlos_clear_min_los") {
+      if (!get(v, name, key, &params->nlos_clear_min_los, err)) return false;
+    } else if (key == "nlos_clear_min_freedom") {
+      if (!get(v, name, key, &params->nlos_clear_min_freedom, err)) return false;
     } else if (key == "validate_corrections") {
       if (!get(v, name, key, &params->validate_corrections, err)) return false;
     } else if (key == "max_map_age_s") {

@@ -182,6 +182,8 @@ bool evaluate_run(const std::string& dataset_dir, const std::string& run_dir, Ev
   for (const NlosTruthRow& r : rows) by_key[{time_key(r.t_s), r.sat.index()}] = &r;
   // Verdicts that came from the CR-WLS residual test rather than the map.
   std::map<std::pair<long long, int>, bool> residual_only;
+  // ... and the map's NLOS verdicts the residual test turned LOS.
+  std::map<std::pair<long long, int>, bool> map_only;
   {
     std::ifstream sf(run_dir + "/sats_source.csv");
     std::string sl;
@@ -195,6 +197,7 @@ bool evaluate_run(const std::string& dataset_dir, const std::string& run_dir, Ev
         if (w.size() < 3 || !parse_real(w[0], &t) || !parse_sat_id(w[1].c_str(), static_cast<int>(w[1].size()), &sat))
           continue;
         if (w[2] == "residual") residual_only[{time_key(t), sat.index()}] = true;
+        if (w[2] == "cleared") map_only[{time_key(t), sat.index()}] = true;
       }
     }
   }
@@ -238,7 +241,8 @@ bool evaluate_run(const std::string& dataset_dir, const std::string& run_dir, Ev
     const bool true_nlos = it->second->los == 0;
     const int b = el < 30.0 ? 0 : el < 60.0 ? 1 : 2;
     score_verdict(true_nlos, est_nlos, &out->bins[b]);
-    const bool map_nlos = est_nlos && residual_only.find({time_key(t), sat.index()}) == residual_only.end();
+    const bool map_nlos = (est_nlos && residual_only.find({time_key(t), sat.index()}) == residual_only.end()) ||
+                          (!est_nlos && map_only.find({time_key(t), sat.index()}) != map_only.end());
     score_verdict(true_nlos, map_nlos, &out->map_bins[b]);
     if (true_nlos && out->has_observed) {
       const auto ob = observed.find({time_key(t), sat.index()});
@@ -325,7 +329,7 @@ bool write_report(const EvalResult& r, const std::string& dir, std::string* err)
   add_bins(r.bins);
   js += "  ],\n  \"nlos_detection_map\": [\n";
   if (r.has_map_bins) {
-    md += std::string("\nBy the LiDAR map alone (the CR-WLS residual test's extra de-weightings counted as LOS):\n\n") +
+    md += std::string("\nBy the LiDAR map alone (the CR-WLS residual tests' de-weightings counted as LOS, their clearings as NLOS):\n\n") +
           table_head;
     add_bins(r.map_bins);
   }

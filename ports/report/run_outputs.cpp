@@ -27,8 +27,10 @@ void SatsCsvWriter::write(double t_s, const EpochOutput& out, Method m) {
     if (v.has_delay) std::fprintf(f_, "%.3f", v.delay_m);
     std::fprintf(f_, ",%.6g\n", v.weight[static_cast<int>(m)]);
     // Why a satellite is not plain LOS when the reason is not the class itself:
-    // the residual test, a rejected correction, or the unobserved-space rule (b).
-    const char* src = v.residual_flagged          ? "residual"
+    // the residual tests (a flag or a clearing), a rejected correction, or the
+    // unobserved-space rule (b).
+    const char* src = v.residual_cleared          ? "cleared"
+                      : v.residual_flagged        ? "residual"
                       : v.correction_rejected     ? "rejected_correction"
                       : v.outcome == RayOutcome::kLikelyBlocked ? "unobserved"
                                                   : nullptr;

@@ -22,7 +22,8 @@ class SatsCsvWriter {
   std::FILE* f_ = nullptr;
   /// sats_source.csv: `t,sat,source` for the rows whose class did not come from
   /// the map alone (`residual`: LOS by the map, de-weighted by the CR-WLS residual
-  /// test; `rejected_correction`: the map's reflector delay failed that test).
+  /// test; `cleared`: NLOS by the map, LOS by the leave-one-out residual;
+  /// `rejected_correction`: the map's reflector delay failed the residual test).
   std::FILE* src_ = nullptr;
 };
 

@@ -120,6 +120,14 @@ TEST_F(PipelineSimE2e, CrWlsBeatsWlsAndLowSatellitesAreDetected) {
               sky.nlos_labelled_unobserved);
   EXPECT_GT(obs_nlos, 30);
   EXPECT_GE(obs_det, 0.90 * static_cast<double>(obs_nlos));
+  // The final verdicts, after the residual tests (docs/pipeline.md step 6): the
+  // leave-one-out clearing takes back the map's NLOS calls whose ranges agree
+  // with the fix, which keeps issue 5's false-alarm targets (6 / 3 / 3 %) on this
+  // drive: 0.0 / 0.9 / 0.3 %. Without the clearing: 11.8 / 11.4 / 0.3 %.
+  EXPECT_LE(sky.bins[0].false_alarm_rate(), 0.06);
+  EXPECT_LE(sky.bins[1].false_alarm_rate(), 0.03);
+  EXPECT_LE(sky.bins[2].false_alarm_rate(), 0.03);
+  EXPECT_GT(sky.bins[0].detection_rate(), 0.55);
   // Where a reflector was found, the delay must match the simulator's path geometry.
   EXPECT_GT(sky.delay_pairs, 30);
   EXPECT_LT(sky.delay_abs_err_median_m, 1.0);

@@ -65,6 +65,40 @@ TEST(SppSolver, DelayCorrectionWeightAndExclusion) {
             Status::kInvalidArgument);
 }
 
+TEST(SppSolver, LeverageGivesTheLeaveOneOutResidual) {
+  // The hat-matrix diagonal is what lets the pipeline read a residual as a range
+  // error: a fix absorbs h_ii of a measurement's own error, so r / (1 - h) is the
+  // error against the fix of the others. Noise-free ranges, one 30 m excess path.
+  test::SyntheticEpoch s;
+  ASSERT_TRUE(test::make_synthetic_epoch(&s));
+  s.epoch.sats[0].sig[0].pr_m += 30.0;
+  SppOptions o = clean_options();
+  o.gate = GateMode::kNone;
+  SppSolver solver(o);
+  SppSolution sol;
+  ASSERT_EQ(solver.solve(s.epoch, s.nav.view(), {}, &sol), Status::kOk);
+  double trace = 0.0;
+  for (int i = 0; i < s.epoch.n; ++i) {
+    ASSERT_EQ(sol.sats[i].use, SatUse::kUsed);
+    EXPECT_GT(sol.sats[i].leverage, 0.0);
+    EXPECT_LT(sol.sats[i].leverage, 1.0);
+    trace += sol.sats[i].leverage;
+  }
+  // trace(H) = number of states the measurements determine: position + the GPS clock.
+  EXPECT_NEAR(trace, 4.0, 1e-6);
+  // The biased range's own residual is shrunk by the fix it pulled...
+  EXPECT_LT(sol.sats[0].residual_m, 30.0 - 1.0);
+  // ...and the leave-one-out residual recovers the whole excess path.
+  EXPECT_NEAR(sol.sats[0].residual_m / (1.0 - sol.sats[0].leverage), 30.0, 0.05);
+  // De-weighting a measurement lowers its leverage.
+  std::vector<MeasurementAdjust> adj(static_cast<std::size_t>(s.epoch.n));
+  adj[0].weight_scale = 0.1;
+  SppSolution dw;
+  ASSERT_EQ(solver.solve(s.epoch, s.nav.view(), Span<const MeasurementAdjust>(adj.data(), adj.size()), &dw), Status::kOk);
+  EXPECT_LT(dw.sats[0].leverage, sol.sats[0].leverage);
+  EXPECT_NEAR(dw.sats[0].residual_m / (1.0 - dw.sats[0].leverage), 30.0, 0.05);
+}
+
 TEST(SppSolver, GateAndFaultExclusion) {
   test::SyntheticEpoch s;
   ASSERT_TRUE(test::make_synthetic_epoch(&s));

@@ -8,3 +8,4 @@ skyray_add_gtest(test_pipeline_noalloc SOURCES test_pipeline_noalloc.cpp LIBS sk
 if(TARGET skyray_report)
   skyray_add_gtest(test_pipeline_eval SOURCES test_eval_report.cpp LIBS skyray_report LABELS pipeline)
 endif()
+skyray_add_gtest(test_pipeline_residual SOURCES test_residual_clearing.cpp LIBS skyray_pipeline skyray_ports LABELS pipeline)

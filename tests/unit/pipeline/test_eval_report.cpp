@@ -122,6 +122,14 @@ TEST(EvalReport, DetectionInsideObservedSpace) {
   EXPECT_NE(text.find("\"nlos_detection_observed\": [\n    {\"lo_deg\": 0, \"hi_deg\": 30, \"true_nlos\": 2, \"detected\": 1"),
             std::string::npos);
 
+  // G02 reported LOS because the residual test cleared the map's NLOS verdict:
+  // a miss in the final classes, a detection by the map alone.
+  put(root + "/run/sats_source.csv", "t,sat,source\n100.000,G01,residual\n100.000,G02,cleared\n");
+  ASSERT_TRUE(evaluate_run(root, root + "/run", &r, &err)) << err;
+  EXPECT_EQ(r.observed_bins[0].detected, 1);
+  EXPECT_EQ(r.observed_map_bins[0].detected, 1);
+  EXPECT_EQ(r.map_bins[0].detected, r.bins[0].detected);
+
   // Bad label files are refused with the file and line, never half-read.
   put(root + "/sim/nlos_observed.csv", "t,sat,observed\n100.000,G01,yes\n");
   EXPECT_FALSE(evaluate_run(root, root + "/run", &r, &err));

@@ -2,6 +2,8 @@
 // and the pipeline YAML, against hand-written files.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/pipeline/nlos_pipeline.hpp"
 
 #include <cstdio>
@@ -153,6 +155,18 @@ TEST(PipelineConfig, RejectedParamsNameTheirField) {
   p.map.step_m = -1.0;  // a YAML value the parser passes on: init names it
   ASSERT_NE(pipeline_params_problem(p), nullptr);
   EXPECT_EQ(std::string(pipeline_params_problem(p)).rfind("map.step_m", 0), 0u);
+  p = PipelineParams::skyray_mode();
+  p.nlos_clear_residual_m = -1.0;
+  ASSERT_NE(pipeline_params_problem(p), nullptr);
+  EXPECT_EQ(std::string(pipeline_params_problem(p)).rfind("nlos_clear_residual_m", 0), 0u);
+  p = PipelineParams::skyray_mode();
+  p.nlos_clear_min_freedom = 0.0;
+  ASSERT_NE(pipeline_params_problem(p), nullptr);
+  EXPECT_EQ(std::string(pipeline_params_problem(p)).rfind("nlos_clear_min_freedom", 0), 0u);
+  p = PipelineParams::skyray_mode();
+  p.los_residual_limit_m = std::nan("");
+  ASSERT_NE(pipeline_params_problem(p), nullptr);
+  EXPECT_EQ(std::string(pipeline_params_problem(p)).rfind("los_residual_limit_m", 0), 0u);
 }
 
 TEST(PipelineConfig, ModeOverridesAndUnknownKeys) {
@@ -167,6 +181,12 @@ TEST(PipelineConfig, ModeOverridesAndUnknownKeys) {
   EXPECT_EQ(p.k_w, 0.5);
   EXPECT_EQ(p.map.step_m, 0.25);
   EXPECT_EQ(cap.frames, 20u);
+  ASSERT_TRUE(parse_pipeline_config("nlos_clear_residual_m: 4\nnlos_clear_min_los: 7\nnlos_clear_min_freedom: 0.5\n",
+                                    "c.yaml", &p, &cap, &err))
+      << err.to_string();
+  EXPECT_EQ(p.nlos_clear_residual_m, 4.0);
+  EXPECT_EQ(p.nlos_clear_min_los, 7u);
+  EXPECT_EQ(p.nlos_clear_min_freedom, 0.5);
   err = ParseError();
   EXPECT_FALSE(parse_pipeline_config("map: {stepm: 1}\n", "q.yaml", &p, &cap, &err));
   EXPECT_EQ(err.field, "map.stepm");
