@@ -74,6 +74,13 @@ struct MapParams {
   std::uint32_t carve_beams_per_frame = 2048;  ///< carving budget: beams of a frame evenly subsampled to this; 0 = all [-]
   std::uint32_t carve_frame_stride = 1;  ///< carve with every n-th frame; >1 leaves fresh trails of movers [-]
   bool carve_ego_volume = true;     ///< the vehicle's own box (at each pose) is free space
+  /// With carve_ego_volume, the carved box reaches up to this height above the
+  /// road (if above ego_max_z_m): the column over the vehicle's footprint is free
+  /// up to the headroom any road keeps clear (bridges and gantries: >= 4.5 m in
+  /// the EU, 5.1 m in Hong Kong). What the map holds there is a vehicle that drove
+  /// through the lane before this one, typically the roof and rear of a bus
+  /// ahead, which no later beam can carve (the LiDAR looks at most ~11 deg up) [m].
+  double ego_sweep_top_m = 4.5;
   /// Transient returns: a voxel hit by one short run of frames (span < transient_max_span_frames)
   /// and by none of the transient_delay_frames frames after it is retired like a carved
   /// one. A bus driving ahead leaves such a trail right above the ego's later path,

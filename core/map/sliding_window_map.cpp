@@ -403,7 +403,8 @@ void SlidingWindowMap::carve_ego_box(const Eigen::Matrix3d& r, const Eigen::Vect
   // Voxels whose centre lies inside the oriented ego box (the vehicle's own
   // volume) are free space at this pose: the car is physically there.
   const Eigen::Vector3d lo_l(params_.ego_min_x_m, params_.ego_min_y_m, params_.ego_min_z_m);
-  const Eigen::Vector3d hi_l(params_.ego_max_x_m, params_.ego_max_y_m, params_.ego_max_z_m);
+  const double top_l = std::fmax(params_.ego_max_z_m, params_.ego_sweep_top_m - params_.lidar_height_m);
+  const Eigen::Vector3d hi_l(params_.ego_max_x_m, params_.ego_max_y_m, top_l);
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
   for (int c = 0; c < 8; ++c) {
     const Eigen::Vector3d corner((c & 1) ? hi_l.x() : lo_l.x(), (c & 2) ? hi_l.y() : lo_l.y(),

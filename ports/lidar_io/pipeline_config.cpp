@@ -91,6 +91,7 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
         else if (k == "carve_margin_m") ok = get(x, name, k, &m.carve_margin_m, err);
         else if (k == "carve_frame_stride") ok = get(x, name, k, &m.carve_frame_stride, err);
         else if (k == "carve_ego_volume") ok = get(x, name, k, &m.carve_ego_volume, err);
+        else if (k == "ego_sweep_top_m") ok = get(x, name, k, &m.ego_sweep_top_m, err);
         else if (k == "fov_marks_observed_top") ok = get(x, name, k, &m.fov_marks_observed_top, err);
         else if (k == "fov_top_margin_voxels") ok = get(x, name, k, &m.fov_top_margin_voxels, err);
         else if (k == "unobserved_min_distance_m") ok = get(x, name, k, &m.unobserved_min_distance_m, err);

@@ -65,6 +65,36 @@ TEST(BeyondPaper, EgoVolumeIsFreeSpace) {
   EXPECT_EQ(RayMarcher(fx.map).march({0, 0, 1.9}, u).outcome, RayOutcome::kLos);
 }
 
+TEST(BeyondPaper, EgoSweepClearsABusRoofAboveThePathButNotAGantry) {
+  // What a double-decker 5 m ahead left in the window: its rear face 2.9-4.4 m
+  // above the road, right over the lane, and a gantry girder at 5.5-7.2 m. No
+  // later beam can look that steeply up; the ego sweep (ego_sweep_top_m = 4.5 m)
+  // clears the column over the car up to road headroom only.
+  MapParams carve;
+  carve.carving = false;  // only the ego-volume rule
+  MapParams box_only = carve;
+  box_only.ego_sweep_top_m = 0.0;
+  Fx fs(carve), fb(box_only);
+  std::vector<Eigen::Vector3d> pts;
+  for (double y = -1.0; y <= 1.0; y += 0.05) {
+    for (double z = 2.9; z <= 4.4; z += 0.05) pts.emplace_back(5.0, y, z);    // bus rear, 5 m east
+    for (double z = 5.5; z <= 7.2; z += 0.05) pts.emplace_back(12.0, y, z);  // gantry, 12 m east
+  }
+  for (Fx* f : {&fs, &fb}) f->insert(frame_from_world(pts, Eigen::Vector3d(0, 0, 1.9)));
+  // Straight up from where the bus was, and steeply up toward the gantry from under it.
+  const Eigen::Vector3d at_bus(5.0, 0.0, 1.9), at_gantry(12.0, 0.0, 1.9);
+  const Eigen::Vector3d up = enu_dir(deg(90), deg(89));
+  EXPECT_EQ(RayMarcher(fs.map).march(at_bus, up).outcome, RayOutcome::kNlos);
+  // The car drives under both.
+  for (Fx* f : {&fs, &fb}) {
+    f->insert(frame_from_world({}, at_bus));
+    f->insert(frame_from_world({}, at_gantry));
+  }
+  EXPECT_EQ(RayMarcher(fs.map).march(at_bus, up).outcome, RayOutcome::kLos);    // bus roof cleared
+  EXPECT_EQ(RayMarcher(fb.map).march(at_bus, up).outcome, RayOutcome::kNlos);   // the box alone keeps it
+  EXPECT_EQ(RayMarcher(fs.map).march(at_gantry, up).outcome, RayOutcome::kNlos);  // the gantry stays
+}
+
 TEST(BeyondPaper, UnobservedSpaceAboveATallFacadeIsLikelyBlocked) {
   // 40 m facade 10 m east; the LiDAR (+10.7 deg top beam) sees it up to ~5-8 m from these positions.
   Scene tall, low;
