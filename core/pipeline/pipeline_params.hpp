@@ -17,7 +17,8 @@ enum class PipelineMode : std::uint8_t { kPaper, kSkyray };
 struct PipelineParams {
   PipelineMode mode = PipelineMode::kSkyray;
   MapParams map;
-  /// Weight factor of a de-weighted NLOS measurement (paper eq. 11, K_w).
+  /// Weight factor of a de-weighted NLOS measurement (paper eq. 11, K_w). The
+  /// paper's (and Wen's code's) 0.75 is the paper preset's; skyray_mode() sets 0.1.
   double k_w = 0.75;
   /// Attitude/pose interpolation: extrapolating farther than this is reported [s]
   /// (dataset-format.md "says so when it must extrapolate more than 0.1 s").
@@ -83,6 +84,14 @@ struct PipelineParams {
     // canyon, GPS alone leaves most epochs with fewer than 5 satellites, where no
     // re-weighting can act and a wrong correction moves the fix unchecked.
     p.spp.systems = kMaskAllSystems;
+    // K_w = 0.1 (sigma x 3.2). A reflected range is tens of metres long (2 d cos(el)
+    // for a facade d away) against LOS code noise of 0.3-3 m, so 0.75 (sigma x 1.15)
+    // hardly de-weights at all. Chosen once from a sweep on the medium drives,
+    // where 0.75 / 0.3 / 0.1 / 0.02 give CR-WLS/WLS 0.82 / 0.48 / 0.31 / 0.26, and
+    // kept at the knee: below it the deep drives (2-3 LOS satellites per epoch,
+    // where every false alarm costs a LOS range) go above WLS (0.98 at 0.1, 1.02
+    // at 0.02). docs/pipeline.md "K_w" has the whole table.
+    p.k_w = 0.1;
     return p;
   }
   static PipelineParams paper_mode() {

@@ -1,6 +1,6 @@
 // `--config params.yaml` of `skyray run`: overrides of PipelineParams and the
 // map capacities. Unknown keys are errors (a typo must not pass silently).
-//   mode: skyray|paper   k_w: 0.75   max_delay_m: 150   elevation_mask_deg: 15
+//   mode: skyray|paper   k_w: 0.1 (paper: 0.75)   max_delay_m: 150   elevation_mask_deg: 15
 //   map: {voxel_size_m, step_m, lidar_height_m, ground_band_m, max_range_m,
 //         carve_max_range_m, carve_beams_per_frame, max_distance_m, count_threshold, azimuth_res_deg,
 //         carving, unobserved_outcome, reflector_rule: closest|specular,

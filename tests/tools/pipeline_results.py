@@ -7,7 +7,9 @@ poses (`truthpose`: noise-free AHRS and odometry, to show what the simulator's
 odometry drift and AHRS heading bias cost) and the delay oracle (`delays`: true
 labels and true delays, --nlos-oracle-delays: the bound of perfect correction;
 its WLS column is the skyray run's, since every method of that run sees the
-corrected pseudoranges), `skyray eval` each, and print a
+corrected pseudoranges) and `resonly` (every satellite labelled LOS through
+--nlos-oracle: no map verdict, only the CR-WLS residual tests, i.e. what the
+pipeline does without LiDAR), `skyray eval` each, and print a
 markdown section with the per-seed and pooled figures the issue asks for.
 
   tests/tools/pipeline_results.py [--build build] [--presets medium,deep]
@@ -23,7 +25,8 @@ import shutil
 import subprocess
 import sys
 
-MODES = [("skyray", []), ("paper", ["--mode", "paper"]), ("oracle", None), ("truthpose", []), ("delays", None)]
+MODES = [("skyray", []), ("paper", ["--mode", "paper"]), ("oracle", None), ("truthpose", []), ("delays", None),
+         ("resonly", None)]
 
 
 def run(cmd, log):
@@ -74,6 +77,22 @@ def truth_pose_view(sky, ds, preset, seed, duration_s):
     return view
 
 
+def all_los_labels(ds, work_name):
+    """Every satellite-epoch of truth/nlos.csv labelled LOS: with --nlos-oracle, no map verdict is
+    used and only the CR-WLS residual tests act (the pipeline without LiDAR, a baseline)."""
+    out = work_name + "-alllos.csv"
+    with open(os.path.join(ds, "truth", "nlos.csv")) as f, open(out, "w") as g:
+        for i, line in enumerate(f):
+            if i == 0:
+                g.write(line)
+                continue
+            w = line.rstrip("\n").split(",")
+            if len(w) >= 4:
+                w[2], w[3] = "1", "0.000"
+            g.write(",".join(w) + "\n")
+    return out
+
+
 def observed_detection(rep):
     """(NLOS blocked inside observed space, detected by the map alone) over all bins."""
     bins = rep.get("nlos_detection_observed") or []
@@ -84,10 +103,10 @@ def pct(x):
     return "-" if x is None else f"{100.0 * x:.1f} %"
 
 
-def pooled_bins(reports):
+def pooled_bins(reports, key="nlos_detection_map"):
     bins = {}
     for rep in reports:
-        for b in rep.get("nlos_detection_map") or rep["nlos_detection"]:
+        for b in rep.get(key) or rep["nlos_detection"]:
             k = (b["lo_deg"], b["hi_deg"])
             acc = bins.setdefault(k, [0, 0, 0, 0])
             acc[0] += b["true_nlos"]
@@ -106,7 +125,7 @@ def main():
     ap.add_argument("--work", default=None)
     ap.add_argument("--out", default="-")
     ap.add_argument("--keep-datasets", action="store_true")
-    ap.add_argument("--modes", default="skyray,paper,oracle,truthpose,delays")
+    ap.add_argument("--modes", default="skyray,paper,oracle,truthpose,delays,resonly")
     a = ap.parse_args()
     modes = [m for m in MODES if m[0] in a.modes.split(",")]
     sky = os.path.abspath(os.path.join(a.build, "skyray"))
@@ -122,7 +141,9 @@ def main():
                 run([sky, "sim", preset, "--seed", seed, "--duration-s", str(a.duration_s), "--out", ds], ds + ".sim.log")
             ensure_observed_labels(sky, ds, preset, seed, a.duration_s)
             for mode, extra in modes:
-                if extra is None:
+                if extra is None and mode == "resonly":
+                    extra = ["--nlos-oracle", all_los_labels(ds, os.path.join(work, f"{preset}-s{seed}-{a.duration_s}s"))]
+                elif extra is None:
                     extra = ["--nlos-oracle", os.path.join(ds, "truth", "nlos.csv")]
                     if mode == "delays":
                         extra = extra + ["--nlos-oracle-delays"]
@@ -138,6 +159,7 @@ def main():
                 bins = {(b["lo_deg"], b["hi_deg"]): b for b in (rep.get("nlos_detection_map") or rep["nlos_detection"])}
                 on, od = observed_detection(rep)
                 tdet = lambda lo, hi: total[(lo, hi)]["detection_rate"] if total[(lo, hi)]["true_nlos"] else None
+                tfar = lambda lo, hi: total[(lo, hi)]["false_alarm_rate"] if total[(lo, hi)]["true_los"] else None
                 det = lambda lo, hi: bins[(lo, hi)]["detection_rate"] if bins[(lo, hi)]["true_nlos"] else None
                 far = lambda lo, hi: bins[(lo, hi)]["false_alarm_rate"] if bins[(lo, hi)]["true_los"] else None
                 rows.append(
@@ -146,7 +168,8 @@ def main():
                     f"{c['median_2d_m'] / w['median_2d_m']:.3f} | {pct(c['availability'])} | "
                     f"{pct(det(0, 30))} / {pct(far(0, 30))} | {pct(det(30, 60))} / {pct(far(30, 60))} | "
                     f"{pct(det(60, 90))} / {pct(far(60, 90))} | "
-                    f"{pct(tdet(0, 30))}, {pct(tdet(30, 60))}, {pct(tdet(60, 90))} | "
+                    f"{pct(tdet(0, 30))} / {pct(tfar(0, 30))}, {pct(tdet(30, 60))} / {pct(tfar(30, 60))}, "
+                    f"{pct(tdet(60, 90))} / {pct(tfar(60, 90))} | "
                     f"{pct(od / on if on else None)} of {on} | {rep['delay']['pairs']} | "
                     f"{rep['delay']['median_abs_error_m']:.2f} |")
             if not a.keep_datasets:
@@ -156,16 +179,18 @@ def main():
         lines.append("")
         lines.append("| seed | run | WLS mean | R-WLS mean | CR-WLS mean | CR/WLS | WLS median | CR-WLS median | "
                      "CR/WLS median | avail. | map det. / FA 0-30° | map det. / FA 30-60° | map det. / FA 60-90° | "
-                     "det. with residual test | map det. of NLOS blocked in observed space | delay pairs | "
+                     "final det. / FA 0-30°, 30-60°, 60-90° (with the residual tests) | "
+                     "map det. of NLOS blocked in observed space | delay pairs | "
                      "median abs delay err [m] |")
         lines.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---|---|---|---:|---:|")
         lines += rows
         lines.append("")
-        lines.append("Pooled over the seeds (the map's detection / false alarm per elevation bin; CR-WLS / WLS mean of the per-seed means):")
+        lines.append("Pooled over the seeds (detection / false alarm per elevation bin, final verdicts and the map's "
+                     "alone; CR-WLS / WLS mean of the per-seed means):")
         lines.append("")
-        lines.append("| run | CR/WLS mean | CR/WLS median | 0-30° | 30-60° | 60-90° | observed-space det. | "
-                     "gain vs oracle gain |")
-        lines.append("|---|---:|---:|---|---|---|---|---:|")
+        lines.append("| run | CR/WLS mean | CR/WLS median | final 0-30° | final 30-60° | final 60-90° | map 0-30° | "
+                     "map 30-60° | map 60-90° | observed-space det. | gain vs oracle gain |")
+        lines.append("|---|---:|---:|---|---|---|---|---|---|---|---:|")
         gain = {}
         for mode, _ in modes:
             reps = per[mode]
@@ -175,20 +200,23 @@ def main():
             wmed = sum(r["methods"]["wls"]["median_2d_m"] for r in wreps) / len(wreps)
             cmed = sum(r["methods"]["cr-wls"]["median_2d_m"] for r in reps) / len(reps)
             gain[mode] = wm - cm
-            b = pooled_bins(reps)
             cells = []
-            for k in ((0, 30), (30, 60), (60, 90)):
-                n, d, los, fa = b.get(k, [0, 0, 0, 0])
-                cells.append(f"{pct(d / n if n else None)} / {pct(fa / los if los else None)} ({n} NLOS, {los} LOS)")
+            for key in ("nlos_detection", "nlos_detection_map"):
+                b = pooled_bins(reps, key)
+                for k in ((0, 30), (30, 60), (60, 90)):
+                    n, d, los, fa = b.get(k, [0, 0, 0, 0])
+                    cells.append(f"{pct(d / n if n else None)} / {pct(fa / los if los else None)}"
+                                 + (f" ({n} NLOS, {los} LOS)" if key == "nlos_detection" else ""))
             on = sum(observed_detection(r)[0] for r in reps)
             od = sum(observed_detection(r)[1] for r in reps)
-            lines.append(f"| {mode} | {cm / wm:.3f} | {cmed / wmed:.3f} | {cells[0]} | {cells[1]} | {cells[2]} | "
+            lines.append(f"| {mode} | {cm / wm:.3f} | {cmed / wmed:.3f} | " + " | ".join(cells) + " | "
                          f"{pct(od / on if on else None)} of {on} | {{rel_{mode}}} |")
         og = gain.get("oracle", 0.0)
         lines = [l.replace("{rel_delays}", f"{gain.get('delays', 0.0) / og:.2f}" if og > 0 else "-")
                  .replace("{rel_skyray}", f"{gain.get('skyray', 0.0) / og:.2f}" if og > 0 else "-")
                  .replace("{rel_paper}", f"{gain.get('paper', 0.0) / og:.2f}" if og > 0 else "-")
                  .replace("{rel_truthpose}", f"{gain.get('truthpose', 0.0) / og:.2f}" if og > 0 else "-")
+                 .replace("{rel_resonly}", f"{gain.get('resonly', 0.0) / og:.2f}" if og > 0 else "-")
                  .replace("{rel_oracle}", "1.00" if og > 0 else "-") for l in lines]
         lines.append("")
     text = "\n".join(lines) + "\n"

@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <unistd.h>
 
@@ -94,8 +95,9 @@ TEST_F(PipelineSimE2e, CrWlsBeatsWlsAndLowSatellitesAreDetected) {
   EXPECT_GT(wls->with_truth, 40);
   EXPECT_EQ(cr->with_truth, wls->with_truth);  // same epochs solved: the comparison is fair
   std::printf("cr-wls / wls mean 2D error ratio (skyray): %.3f\n", cr->mean_m / wls->mean_m);
-  // Issue 5's medium target (0.85); this drive gives 0.69.
-  EXPECT_LT(cr->mean_m, 0.85 * wls->mean_m);
+  // Issue 5's medium target is 0.85; this drive gives 0.37 with K_w = 0.1 (0.69
+  // with the paper's 0.75, which hardly de-weights: pipeline_params.hpp).
+  EXPECT_LT(cr->mean_m, 0.5 * wls->mean_m);
   EXPECT_GT(sky.bins[0].true_nlos, 50);
   // The map's own verdicts (the residual test's de-weightings count as LOS):
   // 61.2/63.0/0.0 % detected, 11.8/11.4/0.3 % false alarms on this drive (before
@@ -139,6 +141,27 @@ TEST_F(PipelineSimE2e, CrWlsBeatsWlsAndLowSatellitesAreDetected) {
   ASSERT_NE(cr_paper, nullptr);
   EXPECT_LT(cr->mean_m, cr_paper->mean_m);
   for (int b = 0; b < 3; ++b) EXPECT_LT(sky.map_bins[b].false_alarm_rate(), paper.bins[b].false_alarm_rate());
+  // Without LiDAR: every satellite labelled LOS, so only the CR-WLS residual
+  // tests act (a RAIM-like baseline; 1.69 m on this drive). The map must add to it.
+  {
+    std::ifstream in(root_ + "/data/truth/nlos.csv");
+    std::ofstream out(root_ + "/all_los.csv");
+    std::string line;
+    for (int no = 0; std::getline(in, line); ++no) {
+      if (no > 0) {
+        // t,sat,los,delay_m,...: los -> 1, delay -> 0
+        const std::size_t c1 = line.find(','), c2 = line.find(',', c1 + 1), c3 = line.find(',', c2 + 1);
+        const std::size_t c4 = line.find(',', c3 + 1);
+        line = line.substr(0, c2 + 1) + "1,0.000" + (c4 == std::string::npos ? "" : line.substr(c4));
+      }
+      out << line << "\n";
+    }
+  }
+  const ports::EvalResult resonly = run_and_eval("resonly", PipelineParams::skyray_mode(), root_ + "/all_los.csv");
+  const ports::MethodScore* cr_res = find(resonly, "cr-wls");
+  ASSERT_NE(cr_res, nullptr);
+  for (const auto& b : resonly.map_bins) EXPECT_EQ(b.false_alarms, 0);  // nothing came from a map
+  EXPECT_LT(cr->mean_m, 0.9 * cr_res->mean_m);
   const ports::EvalResult oracle = run_and_eval("oracle", PipelineParams::skyray_mode(), root_ + "/data/truth/nlos.csv");
   // With the truth labels the detection is perfect by construction and no LOS is flagged.
   for (const auto& b : oracle.bins) {
