@@ -74,9 +74,12 @@ run_tests() {
   log "sanitizer build (ASan+UBSan) of the tests (build/_asan)"
   # Debug (asserts on) at -O1, as the ASan docs advise: at -O0 the Eigen-heavy registration
   # and simulation tests ran 5-6 min each and the stage took 27 min of test time on 2 cores,
-  # which put the whole command at 78 min against CI's 90.
+  # which put the whole command at 78 min against CI's 90. GCC 12 with the sanitizers at -O1
+  # warns "may be used uninitialized" inside libstdc++'s <regex> (std::function moves in
+  # _NFA::_M_insert_*; a known false positive of sanitizer builds), so that one warning is
+  # not an error here; the normal build above keeps every warning an error.
   configure_build build/_asan -DCMAKE_BUILD_TYPE=Debug -DSKYRAY_SANITIZE=ON -DSKYRAY_BENCH=OFF \
-    "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g" "-DCMAKE_C_FLAGS_DEBUG=-O1 -g"
+    "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g -Wno-error=maybe-uninitialized" "-DCMAKE_C_FLAGS_DEBUG=-O1 -g"
   if ((have_data)); then
     ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build/_asan --output-on-failure -j "$JOBS" -LE slow -E 'ecu_firmware|PipelineSimE2e|PipelineFaults|StreamsE2e'
   else

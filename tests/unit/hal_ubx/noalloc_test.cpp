@@ -107,7 +107,7 @@ TEST(NoAlloc, DecodingRealAndEncodedStreamsDoesNotAllocate) {
   // And so is a plain malloc.
   const long before = g_allocations.load();
   g_counting = true;
-  void* raw = std::malloc(16);
+  void* volatile raw = std::malloc(16);  // volatile: an unused malloc/free pair may be elided
   g_counting = false;
   EXPECT_EQ(g_allocations.load(), before + 1);
   std::free(raw);

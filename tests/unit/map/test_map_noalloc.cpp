@@ -14,9 +14,11 @@ TEST(MapNoAlloc, HookCountsAllocations) {
   long seen = 0;
   {
     AllocationScope a;
-    auto* p = new int(3);
+    // volatile: at -O1 and above the compiler may drop an unused new/delete or
+    // malloc/free pair, which would fail this check for the wrong reason.
+    int* volatile p = new int(3);
     delete p;
-    void* q = std::malloc(16);
+    void* volatile q = std::malloc(16);
     std::free(q);
     seen = g_allocations;
   }
