@@ -33,8 +33,14 @@ CommandFn find_command(const char* name) {
   return nullptr;
 }
 
-void print_commands() {
-  for (int i = 0; i < count(); ++i) std::fprintf(stderr, "  %s\n", table()[i].synopsis);
+const char* find_synopsis(const char* name) {
+  for (int i = 0; i < count(); ++i)
+    if (std::strcmp(table()[i].name, name) == 0) return table()[i].synopsis;
+  return nullptr;
+}
+
+void print_commands(std::FILE* out) {
+  for (int i = 0; i < count(); ++i) std::fprintf(out, "  %s\n", table()[i].synopsis);
 }
 
 }  // namespace skyray::cli

@@ -1,6 +1,7 @@
 // CLI commands register themselves (one .cpp per command in ports/cli/, collected
 // by the build), so a new verb is added without touching main.cpp.
 #pragma once
+#include <cstdio>
 
 namespace skyray::cli {
 
@@ -12,8 +13,11 @@ struct CommandRegistrar {
 
 /// nullptr if unknown.
 CommandFn find_command(const char* name);
-/// Print every registered command's synopsis to stderr.
-void print_commands();
+/// The synopsis a command registered with, nullptr if unknown.
+const char* find_synopsis(const char* name);
+/// Print every registered command's synopsis (to stderr for a usage error,
+/// to stdout when asked for with --help).
+void print_commands(std::FILE* out = stderr);
 
 }  // namespace skyray::cli
 

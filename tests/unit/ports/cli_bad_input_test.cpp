@@ -19,6 +19,7 @@ namespace fs = std::filesystem;
 struct RunResult {
   int status = -1;
   std::string err;
+  std::string out;  ///< run_cli_stdout() only
 };
 
 RunResult run_cli(const std::string& args) {
@@ -30,6 +31,19 @@ RunResult run_cli(const std::string& args) {
   std::ifstream in(errf);
   std::getline(in, r.err, '\0');
   fs::remove(errf);
+  return r;
+}
+
+/// Exit status and stdout of the CLI (stderr discarded).
+RunResult run_cli_stdout(const std::string& args) {
+  const fs::path outf = fs::temp_directory_path() / ("skyray_cli_out_" + std::to_string(::getpid()));
+  const std::string cmd = std::string("'") + SKYRAY_CLI_PATH + "' " + args + " >'" + outf.string() + "' 2>/dev/null";
+  const int rc = std::system(cmd.c_str());
+  RunResult r;
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
+  std::ifstream in(outf);
+  std::getline(in, r.out, '\0');
+  fs::remove(outf);
   return r;
 }
 
@@ -75,6 +89,25 @@ TEST(CliBadInput, ExitTwoWithMessage) {
   fs::remove(empty);
   fs::remove(header_only);
   fs::remove(nan_nav);
+}
+
+// Asked-for help is not bad usage: usage on stdout, exit 0; an unknown command
+// with --help is still a usage error.
+TEST(CliHelp, HelpGoesToStdoutWithExitZero) {
+  for (const char* a : {"--help", "-h", "help"}) {
+    const RunResult r = run_cli_stdout(a);
+    EXPECT_EQ(r.status, 0) << a;
+    EXPECT_NE(r.out.find("usage: skyray"), std::string::npos) << a << "\n" << r.out;
+    for (const char* cmd : {"spp <obs.rnx>", "run <dataset-dir>", "eval <dataset-dir>", "sim <", "decode ", "live "})
+      EXPECT_NE(r.out.find(cmd), std::string::npos) << a << " lacks " << cmd << "\n" << r.out;
+  }
+  const RunResult run_help = run_cli_stdout("run --help");
+  EXPECT_EQ(run_help.status, 0);
+  EXPECT_NE(run_help.out.find("usage: skyray run <dataset-dir>"), std::string::npos) << run_help.out;
+  EXPECT_EQ(run_help.out.find("spp <obs.rnx>"), std::string::npos) << "only the asked command";
+  const RunResult unknown = run_cli("frobnicate --help");
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.err.find("unknown command"), std::string::npos) << unknown.err;
 }
 
 // skyray run on raw-stream datasets whose streams are unusable: exit 2 and
