@@ -40,7 +40,13 @@ configure_build() {  # dir, extra cmake args...
   cmake --build "$dir" -j "$JOBS"
 }
 
-build() { configure_build build -DCMAKE_BUILD_TYPE=RelWithDebInfo; }
+# Debug info as line tables only (-g1): backtraces, gdb's `bt` and the sanitizers' reports
+# keep function, file and line, and the generated code is the same as with -g; a test TU
+# compiles about a quarter faster and its object is ~5x smaller (test_map_scenes.cpp:
+# 18.9 -> 14.3 s, 6.4 -> 1.2 MB), which is most of what the test command spends.
+G1_RELWITHDEBINFO=("-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" "-DCMAKE_C_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG")
+
+build() { configure_build build -DCMAKE_BUILD_TYPE=RelWithDebInfo "${G1_RELWITHDEBINFO[@]}"; }
 
 shared_data_check() {
   if [ ! -d "$SKYRAY_SHARED_DATA" ]; then
@@ -79,7 +85,7 @@ run_tests() {
   # _NFA::_M_insert_*; a known false positive of sanitizer builds), so that one warning is
   # not an error here; the normal build above keeps every warning an error.
   configure_build build/_asan -DCMAKE_BUILD_TYPE=Debug -DSKYRAY_SANITIZE=ON -DSKYRAY_BENCH=OFF \
-    "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g -Wno-error=maybe-uninitialized" "-DCMAKE_C_FLAGS_DEBUG=-O1 -g"
+    "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1 -Wno-error=maybe-uninitialized" "-DCMAKE_C_FLAGS_DEBUG=-O1 -g1"
   if ((have_data)); then
     ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build/_asan --output-on-failure -j "$JOBS" -LE slow -E 'ecu_firmware|PipelineSimE2e|PipelineFaults|StreamsE2e'
   else
@@ -89,7 +95,7 @@ run_tests() {
   configure_build build/_m7 -DCMAKE_TOOLCHAIN_FILE="$ROOT/toolchains/arm-none-eabi-cortex-m7.cmake" \
     -DCMAKE_BUILD_TYPE=MinSizeRel -DSKYRAY_HOST=OFF
   configure_build build/_a64 -DCMAKE_TOOLCHAIN_FILE="$ROOT/toolchains/aarch64-linux-gnu.cmake" \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSKYRAY_BENCH=OFF
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo "${G1_RELWITHDEBINFO[@]}" -DSKYRAY_BENCH=OFF
   if ((have_data)); then
     # Includes ecu_cross_pipeline_x86_vs_a64 (tests/tools/cross_compare_pipeline.sh): a simulated
     # VLP-16 drive through the NLOS pipeline on aarch64 vs x86-64 (build/), bit for bit.
@@ -99,7 +105,7 @@ run_tests() {
     ctest --test-dir build/_a64 --output-on-failure -j "$JOBS" -LE realdata
   fi
   log "fuzz targets (clang libFuzzer, ${FUZZ_SECONDS}s each) (build/_fuzz)"
-  configure_build build/_fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+  configure_build build/_fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo "${G1_RELWITHDEBINFO[@]}" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
     -DSKYRAY_FUZZ=ON -DSKYRAY_TESTS=OFF -DSKYRAY_BENCH=OFF
   local f
   for f in build/_fuzz/tests/fuzz/fuzz_*; do
