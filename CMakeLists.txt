@@ -42,7 +42,7 @@ if(SKYRAY_SANITIZE)
 endif()
 # Fuzz builds instrument every library (coverage feedback reaches core/hal/ports).
 if(SKYRAY_FUZZ)
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize=vptr -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined -fno-sanitize=vptr)
 endif()
 

@@ -34,11 +34,26 @@ void civil_from_days(std::int64_t z, int* y, int* m, int* d) {
 
 const std::int64_t kGpsEpochDays = days_from_civil(1980, 1, 6);
 
+constexpr auto kTimeLimitWhole = static_cast<std::int64_t>(kTimeLimitS);
+
+/// Whole seconds of a double, saturated at +-kTimeLimitS (NaN: the upper limit).
+std::int64_t saturate_whole(double whole_s) {
+  if (whole_s >= -kTimeLimitS && whole_s <= kTimeLimitS) return static_cast<std::int64_t>(whole_s);
+  return whole_s < 0.0 ? -kTimeLimitWhole : kTimeLimitWhole;
+}
+std::int64_t saturate_sec(std::int64_t s) {
+  return s < -kTimeLimitWhole ? -kTimeLimitWhole : (s > kTimeLimitWhole ? kTimeLimitWhole : s);
+}
+
+/// sec + frac as a GnssTime with frac in [0, 1). Callers pass |sec| <= ~1e15
+/// (two saturated terms), so neither the sum nor the cast can overflow.
 GnssTime normalise(std::int64_t sec, double frac) {
+  if (!std::isfinite(frac)) frac = 0.0;
   const double whole = std::floor(frac);
   GnssTime t;
-  t.sec = sec + static_cast<std::int64_t>(whole);
+  t.sec = saturate_sec(sec + saturate_whole(whole));
   t.frac = frac - whole;
+  if (t.sec == kTimeLimitWhole || t.sec == -kTimeLimitWhole) t.frac = 0.0;
   return t;
 }
 
@@ -56,14 +71,17 @@ constexpr LeapStep kLeapSteps[] = {
 }  // namespace
 
 GnssTime GnssTime::from_seconds(double gpst_s) {
+  if (!std::isfinite(gpst_s)) return normalise(saturate_whole(gpst_s), 0.0);
   const double whole = std::floor(gpst_s);
-  return normalise(static_cast<std::int64_t>(whole), gpst_s - whole);
+  return normalise(saturate_whole(whole), gpst_s - whole);
 }
 
 GnssTime GnssTime::from_week_tow(int week, double tow_s) {
+  // |week| * 604800 <= 1.3e15: no overflow before the saturation.
+  const std::int64_t week_s = static_cast<std::int64_t>(week) * kSecondsPerWeek;
+  if (!std::isfinite(tow_s)) return normalise(week_s + saturate_whole(tow_s), 0.0);
   const double whole = std::floor(tow_s);
-  return normalise(static_cast<std::int64_t>(week) * kSecondsPerWeek + static_cast<std::int64_t>(whole),
-                   tow_s - whole);
+  return normalise(week_s + saturate_whole(whole), tow_s - whole);
 }
 
 void GnssTime::to_week_tow(int* week, double* tow) const {
@@ -85,12 +103,15 @@ double GnssTime::tow_s() const {
 }
 
 double diff_s(const GnssTime& a, const GnssTime& b) {
-  return static_cast<double>(a.sec - b.sec) + (a.frac - b.frac);
+  // In double: exact for |sec| < 2^53 (any time a constructor makes), and no
+  // integer overflow for a GnssTime whose sec a caller set out of range.
+  return (static_cast<double>(a.sec) - static_cast<double>(b.sec)) + (a.frac - b.frac);
 }
 
 GnssTime add_s(const GnssTime& t, double dt_s) {
+  if (!std::isfinite(dt_s)) return normalise(saturate_whole(dt_s), 0.0);
   const double whole = std::floor(dt_s);
-  return normalise(t.sec + static_cast<std::int64_t>(whole), t.frac + (dt_s - whole));
+  return normalise(saturate_sec(t.sec) + saturate_whole(whole), t.frac + (dt_s - whole));
 }
 
 GnssTime from_calendar(int year, int month, int day, int hour, int minute, double second) {

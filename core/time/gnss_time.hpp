@@ -9,6 +9,12 @@
 
 namespace skyray {
 
+/// Times are held within +-kTimeLimitS of the GPS epoch (about 317 000 years):
+/// the constructors and add_s() saturate there, and a NaN or infinite input
+/// gives the limit, so hostile input (a corrupted week or TOW) can never make
+/// the integer arithmetic overflow; any age check against a real epoch then fails.
+constexpr double kTimeLimitS = 1e13;
+
 struct GnssTime {
   std::int64_t sec = 0;  ///< whole seconds since 1980-01-06 00:00:00 GPST
   double frac = 0.0;     ///< fraction of a second, [0, 1)

@@ -93,7 +93,19 @@ int orbit_lines(GnssSystem sys, double version) {
 
 GnssTime adjust_week(const GnssTime& t, const GnssTime& ref) { return nearest_week(t, ref); }
 
-void decode_kepler(const SatId& sat, const GnssTime& toc_sys, const double* d, KeplerEphemeris* e) {
+/// RINEX writes integer fields (IODE, week, health, ...) as floats. A value that
+/// is NaN or outside int range is a corrupted record: casting it would be
+/// undefined behaviour (found by fuzz_rinex_nav with UBSan made fatal).
+bool to_int(double v, int* out) {
+  if (!(v >= -2147483648.0 && v <= 2147483647.0)) return false;
+  *out = static_cast<int>(v);
+  return true;
+}
+/// A week number that week offsets (BDT +1356) cannot overflow and that a real file can hold.
+bool to_week(double v, int* out) { return v >= 0.0 && v <= 100000.0 && to_int(v, out); }
+
+/// nullptr when decoded, else the name of the field that cannot be held.
+const char* decode_kepler(const SatId& sat, const GnssTime& toc_sys, const double* d, KeplerEphemeris* e) {
   e->sat = sat;
   e->af0_s = d[0];
   e->af1_sps = d[1];
@@ -115,15 +127,15 @@ void decode_kepler(const SatId& sat, const GnssTime& toc_sys, const double* d, K
   e->omega_rad = d[17];
   e->omega_dot_radps = d[18];
   e->idot_radps = d[19];
-  e->code = static_cast<int>(d[20]);
-  e->svh = static_cast<int>(d[24]);
+  if (!to_int(d[20], &e->code)) return "codes on L2 / data sources";
+  if (!to_int(d[24], &e->svh)) return "SV health";
   if (sat.sys == GnssSystem::kBeidou) {
     // BDS: epochs are BDT; store GPST (bdt2gpst) but keep toes in BDT.
     const GnssTime toc = bdt_to_gpst(toc_sys);
     e->toc = toc;
-    e->iode = static_cast<int>(d[3]);   // AODE
-    e->iodc = static_cast<int>(d[28]);  // AODC
-    e->week = static_cast<int>(d[21]);  // BDT week
+    if (!to_int(d[3], &e->iode)) return "AODE";
+    if (!to_int(d[28], &e->iodc)) return "AODC";
+    if (!to_week(d[21], &e->week)) return "BDT week";
     e->toe = adjust_week(bdt_to_gpst(GnssTime::from_week_tow(e->week + kBdtWeekOffset, d[11])), toc);
     e->ttr = adjust_week(bdt_to_gpst(GnssTime::from_week_tow(e->week + kBdtWeekOffset, d[27])), toc);
     e->sva = ura_index(d[23]);
@@ -131,9 +143,9 @@ void decode_kepler(const SatId& sat, const GnssTime& toc_sys, const double* d, K
     e->tgd_s[1] = d[26];  // TGD2 B2/B3
   } else if (sat.sys == GnssSystem::kGalileo) {
     e->toc = toc_sys;  // GST = GPST
-    e->iode = static_cast<int>(d[3]);  // IODnav
+    if (!to_int(d[3], &e->iode)) return "IODnav";
     e->iodc = e->iode;                 // one IODnav for orbit and clock (as the I/NAV assembler sets it)
-    e->week = static_cast<int>(d[21]); // RINEX gives the GAL week aligned to GPS weeks
+    if (!to_week(d[21], &e->week)) return "GAL week";  // RINEX aligns it to GPS weeks
     e->toe = adjust_week(GnssTime::from_week_tow(e->week, d[11]), toc_sys);
     e->ttr = adjust_week(GnssTime::from_week_tow(e->week, d[27]), toc_sys);
     e->sva = sisa_index(d[23]);
@@ -141,19 +153,21 @@ void decode_kepler(const SatId& sat, const GnssTime& toc_sys, const double* d, K
     e->tgd_s[1] = d[26];  // BGD E5b/E1
   } else {  // GPS, QZSS, NavIC
     e->toc = toc_sys;
-    e->iode = static_cast<int>(d[3]);
-    e->iodc = static_cast<int>(d[26]);
-    e->week = static_cast<int>(d[21]);
+    if (!to_int(d[3], &e->iode)) return "IODE";
+    if (!to_int(d[26], &e->iodc)) return "IODC";
+    if (!to_week(d[21], &e->week)) return "GPS week";
     e->toe = adjust_week(GnssTime::from_week_tow(e->week, d[11]), toc_sys);
     e->ttr = adjust_week(GnssTime::from_week_tow(e->week, d[27]), toc_sys);
-    e->flag = static_cast<int>(d[22]);
+    if (!to_int(d[22], &e->flag)) return "L2 P data flag";
     e->sva = ura_index(d[23]);
     e->tgd_s[0] = d[25];
     e->fit_h = d[28];
   }
+  return nullptr;
 }
 
-void decode_glonass(const SatId& sat, const GnssTime& toc_utc, const double* d, double version, GlonassEphemeris* g) {
+/// nullptr when decoded, else the name of the field that cannot be held.
+const char* decode_glonass(const SatId& sat, const GnssTime& toc_utc, const double* d, double version, GlonassEphemeris* g) {
   g->sat = sat;
   int week = 0;
   double tow = 0.0;
@@ -172,16 +186,17 @@ void decode_glonass(const SatId& sat, const GnssTime& toc_utc, const double* d, 
   g->pos_m[0] = d[3] * 1e3;
   g->vel_mps[0] = d[4] * 1e3;
   g->acc_mps2[0] = d[5] * 1e3;
-  g->svh = static_cast<int>(d[6]);
+  if (!to_int(d[6], &g->svh)) return "health";
   g->pos_m[1] = d[7] * 1e3;
   g->vel_mps[1] = d[8] * 1e3;
   g->acc_mps2[1] = d[9] * 1e3;
-  g->frq = static_cast<int>(d[10]);
+  if (!to_int(d[10], &g->frq)) return "frequency number";
   if (g->frq > 128) g->frq -= 256;  // some receivers write the channel as unsigned
   g->pos_m[2] = d[11] * 1e3;
   g->vel_mps[2] = d[12] * 1e3;
   g->acc_mps2[2] = d[13] * 1e3;
-  g->age = static_cast<int>(d[14]);
+  if (!to_int(d[14], &g->age)) return "age of operation";
+  return nullptr;
 }
 
 }  // namespace
@@ -255,12 +270,13 @@ bool parse_rinex_nav(const std::string& text, const std::string& name, NavData* 
     const GnssTime toc = from_calendar(year, mon, day, hour, min, sec);
     if (sat.sys == GnssSystem::kGlonass) {
       GlonassEphemeris g;
-      decode_glonass(sat, toc, d, h.version, &g);
+      if (const char* bad = decode_glonass(sat, toc, d, h.version, &g))
+        return fail(err, name, ln, bad, "value out of range");
       nav->geph.push_back(g);
     } else if (sat.sys == GnssSystem::kGps || sat.sys == GnssSystem::kGalileo || sat.sys == GnssSystem::kBeidou ||
                sat.sys == GnssSystem::kQzss || sat.sys == GnssSystem::kNavic) {
       KeplerEphemeris e;
-      decode_kepler(sat, toc, d, &e);
+      if (const char* bad = decode_kepler(sat, toc, d, &e)) return fail(err, name, ln, bad, "value out of range");
       if (!(e.sqrt_a > 1000.0) || e.e < 0.0 || e.e >= 1.0)
         return fail(err, name, ln + 2, "sqrt(A)/e", "orbit elements out of range");
       nav->eph.push_back(e);

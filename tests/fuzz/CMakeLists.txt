@@ -8,7 +8,8 @@ function(skyray_add_fuzzer name)
   cmake_parse_arguments(F "" "" "SOURCES;LIBS" ${ARGN})
   if(SKYRAY_FUZZ)
     add_executable(fuzz_${name} ${F_SOURCES})
-    target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize=vptr)
+    target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize=vptr
+                           -fno-sanitize-recover=all)  # UB must stop the fuzzer, not scroll by
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize=vptr)
     target_link_libraries(fuzz_${name} PRIVATE ${F_LIBS} skyray_test_common)
     set_target_properties(fuzz_${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${SKYRAY_FUZZ_BIN})

@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
 #include "core/time/gnss_time.hpp"
 
 namespace skyray {
@@ -20,6 +24,41 @@ TEST(GnssTime, CalendarToWeekTow) {
   // Second rollover 2019-04-07 = week 2048.
   from_calendar(2019, 4, 7, 0, 0, 0.0).to_week_tow(&week, &tow);
   EXPECT_EQ(week, 2048);
+}
+
+// Hostile times (a corrupted TOW or week, NaN, inf) saturate at +-kTimeLimitS
+// instead of overflowing the integer seconds (undefined behaviour, found by
+// fuzz_rinex_nav); differences and week/TOW stay finite and ordered.
+TEST(GnssTime, HostileInputsSaturate) {
+  const auto lim = static_cast<std::int64_t>(kTimeLimitS);
+  EXPECT_EQ(GnssTime::from_seconds(1e300).sec, lim);
+  EXPECT_EQ(GnssTime::from_seconds(-1e300).sec, -lim);
+  EXPECT_EQ(GnssTime::from_seconds(std::numeric_limits<double>::infinity()).sec, lim);
+  EXPECT_EQ(GnssTime::from_seconds(std::numeric_limits<double>::quiet_NaN()).sec, lim);
+  EXPECT_EQ(GnssTime::from_week_tow(2051, 5.11218e105).sec, lim);
+  EXPECT_EQ(GnssTime::from_week_tow(std::numeric_limits<int>::min(), -1e300).sec, -lim);
+  const GnssTime far = GnssTime::from_seconds(-1e300);
+  EXPECT_EQ(add_s(far, -1e300).sec, -lim);
+  EXPECT_EQ(add_s(far, -604800.0).sec, -lim);
+  EXPECT_EQ(add_s(GnssTime::from_seconds(1.2e9), std::numeric_limits<double>::quiet_NaN()).sec, lim);
+  GnssTime raw;  // a caller may set sec to anything
+  raw.sec = std::numeric_limits<std::int64_t>::min();
+  EXPECT_TRUE(std::isfinite(diff_s(raw, GnssTime::from_seconds(796435200.0))));
+  EXPECT_EQ(add_s(raw, -604800.0).sec, -lim);
+  for (const GnssTime& t : {GnssTime::from_seconds(1e300), GnssTime::from_seconds(-1e300)}) {
+    EXPECT_GE(t.frac, 0.0);
+    EXPECT_LT(t.frac, 1.0);
+    int week = 0;
+    double tow = -1.0;
+    t.to_week_tow(&week, &tow);
+    EXPECT_GE(tow, 0.0);
+    EXPECT_LT(tow, 604800.0);
+  }
+  EXPECT_GT(diff_s(GnssTime::from_seconds(1e300), GnssTime::from_seconds(1.2e9)), 9e12);
+  // Ordinary times are untouched: exact to the fraction.
+  const GnssTime t = add_s(GnssTime::from_week_tow(2051, 45874.25), 0.5);
+  EXPECT_EQ(t.sec, 2051LL * 604800 + 45874);
+  EXPECT_DOUBLE_EQ(t.frac, 0.75);
 }
 
 TEST(GnssTime, CalendarRoundTripAndFractions) {

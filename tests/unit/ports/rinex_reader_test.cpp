@@ -125,5 +125,49 @@ TEST(RinexNav, MalformedInputs) {
   }
 }
 
+// Integer fields written as floats (IODE, week, health, ...) that no int can
+// hold are an error naming the field, not a cast (undefined behaviour: found by
+// fuzz_rinex_nav once UBSan stopped the fuzzer).
+TEST(RinexNav, IntegerFieldsOutOfRangeNameTheField) {
+  const std::string good = slurp(test::bundled_data("rtklib-test-rinex/07590920.05n"));
+  const std::size_t body = good.find('\n', good.find("END OF HEADER")) + 1;
+  // Line `orbit` (1..7) after the record's first line, field `k` (0..3): RINEX 2 columns 3 + 19 k.
+  const auto with_field = [&](int orbit, int k, const char* value19) {
+    std::string t = good;
+    std::size_t line = body;
+    for (int j = 0; j < orbit; ++j) line = t.find('\n', line) + 1;
+    t.replace(line + 3 + 19 * static_cast<std::size_t>(k), 19, value19);
+    return t;
+  };
+  struct Case {
+    int orbit, k;
+    const char* value;
+    const char* field;
+  };
+  const Case cases[] = {
+      {1, 0, " 0.100000000000D+21", "IODE"},
+      {1, 0, "-0.10000000000D+300", "IODE"},
+      {5, 1, " 0.300000000000D+10", "codes on L2"},
+      {5, 2, " 0.100000000000D+10", "GPS week"},
+      {5, 2, "-0.100000000000D+01", "GPS week"},
+      {6, 1, " 0.500000000000D+11", "SV health"},
+      {6, 3, "-0.900000000000D+19", "IODC"},
+  };
+  for (const Case& c : cases) {
+    NavData nav;
+    ParseError err;
+    const std::string text = with_field(c.orbit, c.k, c.value);
+    ASSERT_EQ(text.size(), good.size());
+    EXPECT_FALSE(parse_rinex_nav(text, "bad.05n", &nav, &err)) << c.field << " = " << c.value;
+    EXPECT_NE(err.to_string().find(c.field), std::string::npos) << c.value << ": " << err.to_string();
+    EXPECT_NE(err.to_string().find("out of range"), std::string::npos) << err.to_string();
+    EXPECT_GT(err.line, 0);
+  }
+  // The unmodified file still reads (the replacements above hit real fields).
+  NavData nav;
+  ParseError err;
+  EXPECT_TRUE(parse_rinex_nav(good, "good.05n", &nav, &err)) << err.to_string();
+}
+
 }  // namespace
 }  // namespace skyray::ports
