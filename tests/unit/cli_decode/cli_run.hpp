@@ -15,6 +15,7 @@ namespace skyray::test {
 struct CliResult {
   int status = -1;
   std::string err;
+  std::string out;  ///< stdout (usage text for --help; decode CSV without --out)
 };
 
 inline std::filesystem::path temp_path(const std::string& name) {
@@ -25,12 +26,16 @@ inline std::filesystem::path temp_path(const std::string& name) {
 
 inline CliResult run_cli(const std::string& args) {
   const auto errf = temp_path("stderr.txt");
-  const std::string cmd = std::string("'") + SKYRAY_CLI_PATH + "' " + args + " 2>'" + errf.string() + "' >/dev/null";
+  const auto outf = temp_path("stdout.txt");
+  const std::string cmd =
+      std::string("'") + SKYRAY_CLI_PATH + "' " + args + " 2>'" + errf.string() + "' >'" + outf.string() + "'";
   const int rc = std::system(cmd.c_str());
   CliResult r;
   r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
-  std::ifstream in(errf);
-  std::getline(in, r.err, '\0');
+  std::ifstream err_in(errf);
+  std::getline(err_in, r.err, '\0');
+  std::ifstream out_in(outf);
+  std::getline(out_in, r.out, '\0');
   return r;
 }
 

@@ -2,7 +2,7 @@
 // the file (and line/field where there is one); never a crash.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -11,41 +11,14 @@
 #include <string>
 
 #include "tests/common/test_data.hpp"
+#include "tests/unit/cli_decode/cli_run.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int status = -1;
-  std::string err;
-  std::string out;  ///< run_cli_stdout() only
-};
-
-RunResult run_cli(const std::string& args) {
-  const fs::path errf = fs::temp_directory_path() / ("skyray_cli_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string("'") + SKYRAY_CLI_PATH + "' " + args + " 2>'" + errf.string() + "' >/dev/null";
-  const int rc = std::system(cmd.c_str());
-  RunResult r;
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
-  std::ifstream in(errf);
-  std::getline(in, r.err, '\0');
-  fs::remove(errf);
-  return r;
-}
-
-/// Exit status and stdout of the CLI (stderr discarded).
-RunResult run_cli_stdout(const std::string& args) {
-  const fs::path outf = fs::temp_directory_path() / ("skyray_cli_out_" + std::to_string(::getpid()));
-  const std::string cmd = std::string("'") + SKYRAY_CLI_PATH + "' " + args + " >'" + outf.string() + "' 2>/dev/null";
-  const int rc = std::system(cmd.c_str());
-  RunResult r;
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + WTERMSIG(rc);
-  std::ifstream in(outf);
-  std::getline(in, r.out, '\0');
-  fs::remove(outf);
-  return r;
-}
+using skyray::test::CliResult;
+using skyray::test::run_cli;
 
 std::string write_tmp(const std::string& name, const std::string& text) {
   const fs::path p = fs::temp_directory_path() / ("skyray_bad_" + std::to_string(::getpid()) + "_" + name);
@@ -80,7 +53,7 @@ TEST(CliBadInput, ExitTwoWithMessage) {
       {"frobnicate", "unknown command"},
   };
   for (const Case& c : cases) {
-    const RunResult r = run_cli(c.args);
+    const CliResult r = run_cli(c.args);
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << "\n" << r.err;
   }
@@ -95,17 +68,17 @@ TEST(CliBadInput, ExitTwoWithMessage) {
 // with --help is still a usage error.
 TEST(CliHelp, HelpGoesToStdoutWithExitZero) {
   for (const char* a : {"--help", "-h", "help"}) {
-    const RunResult r = run_cli_stdout(a);
+    const CliResult r = run_cli(a);
     EXPECT_EQ(r.status, 0) << a;
     EXPECT_NE(r.out.find("usage: skyray"), std::string::npos) << a << "\n" << r.out;
     for (const char* cmd : {"spp <obs.rnx>", "run <dataset-dir>", "eval <dataset-dir>", "sim <", "decode ", "live "})
       EXPECT_NE(r.out.find(cmd), std::string::npos) << a << " lacks " << cmd << "\n" << r.out;
   }
-  const RunResult run_help = run_cli_stdout("run --help");
+  const CliResult run_help = run_cli("run --help");
   EXPECT_EQ(run_help.status, 0);
   EXPECT_NE(run_help.out.find("usage: skyray run <dataset-dir>"), std::string::npos) << run_help.out;
   EXPECT_EQ(run_help.out.find("spp <obs.rnx>"), std::string::npos) << "only the asked command";
-  const RunResult unknown = run_cli("frobnicate --help");
+  const CliResult unknown = run_cli("frobnicate --help");
   EXPECT_EQ(unknown.status, 2);
   EXPECT_NE(unknown.err.find("unknown command"), std::string::npos) << unknown.err;
 }
@@ -136,7 +109,7 @@ TEST(CliBadInput, RunRefusesUnusableRawStreamsInOneLine) {
     std::ofstream(dir / "f.csv") << "t,file\n";
     std::ofstream(dir / "dataset.yaml") << "format: skyray-dataset/1\n" << c.gnss << c.lidar << c.att
                                         << "odometry: poses.tum\n";
-    const RunResult r = run_cli("run '" + dir.string() + "' --out '" + (dir / "run").string() + "'");
+    const CliResult r = run_cli("run '" + dir.string() + "' --out '" + (dir / "run").string() + "'");
     EXPECT_EQ(r.status, 2) << c.expect << "\n" << r.err;
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
