@@ -4,6 +4,8 @@
   grid_sensitivity.py summary <dataset> <gs-dir>...   one line per grid_shift_agreement.sh work dir
   grid_sensitivity.py mirror <run-a.err> <run-b.err>  reflector found in one run only: mirror errors
   grid_sensitivity.py bands <dataset> <run.err>       delay error of the best-aligned candidate by mirror error
+  grid_sensitivity.py normals <run.err>               the winners' normals and mirror-error parts (NRM lines)
+  grid_sensitivity.py mechanisms <run-a.err> <run-b.err>  why the run without a reflector rejected the winner's azimuth
 
 `summary`: pairwise class agreement of the four exact-pose runs (true poses and
 three sub-voxel grid shifts), true poses vs built-in registration, CR-WLS/WLS of
@@ -54,14 +56,18 @@ def summary(sky, ds, gs):
           f"differences over the 10 pairs {dict(kinds)}")
 
 
-def dbg(path):
-    out = {}
+def tagged(path, tag):
+    """Fields of the patch's stderr lines that start with tag (DBG, NRM, AZ)."""
     with open(path) as f:
         for line in f:
             p = line.split()
-            if p and p[0] == "DBG":
-                out[tuple(p[1:4])] = p[4:]  # t, system, prn -> blocked, cands, rejected, found, delay, mirror
-    return out
+            if p and p[0] == tag:
+                yield p
+
+
+def dbg(path):
+    # t, system, prn -> blocked rays, candidates, rejected, found, delay, mirror error, winner azimuth
+    return {tuple(p[1:4]): p[4:] for p in tagged(path, "DBG")}
 
 
 def mirror(a_err, b_err):
@@ -78,6 +84,44 @@ def mirror(a_err, b_err):
     print(f"reflector found in one run only: {len(found)} satellite-epochs")
     print(f"  winner's mirror error where found [deg]: {q(found)}")
     print(f"  best candidate's mirror error where not found [deg]: {q(other)}")
+
+
+def normals(err):
+    rows = [(abs(float(p[4])), abs(float(p[5])), abs(float(p[6]))) for p in tagged(err, "NRM") if float(p[5]) != -99]
+    q = lambda i: " / ".join(f"{sorted(r[i] for r in rows)[int(len(rows) * f)]:.3g}" for f in (0.25, 0.5, 0.75, 0.9))
+    print(f"{len(rows)} winners, quartiles and p90: |n_z| {q(0)}; mirror error against the sweep ray, "
+          f"vertical {q(1)} deg, horizontal {q(2)} deg")
+
+
+def sweeps(path):
+    # per azimuth: "az:<march L/N/U><clearance c/n/u/->:<mirror error, -1 none, 180 no plane>"
+    return {tuple(p[1:4]): {int(t.split(":")[0]): t.split(":")[1:] for t in p[4:]} for p in tagged(path, "AZ")}
+
+
+def mechanisms(a_err, b_err):
+    """Satellite-epochs with a reflector in one run only: what the other run saw at the winner's azimuth."""
+    da, db = dbg(a_err), dbg(b_err)
+    sa, sb = sweeps(a_err), sweeps(b_err)
+    count = collections.Counter()
+    for k, va in da.items():
+        vb = db.get(k)
+        if vb is None or va[3] == vb[3]:
+            continue
+        winner, other = (va, sb) if va[3] == "1" else (vb, sa)
+        seen = other.get(k, {}).get(int(float(winner[6]) + 0.5) % 360)
+        if seen is None:
+            count["winner's azimuth not swept"] += 1
+        elif seen[0][0] in "LU":
+            count["sweep ray not blocked there"] += 1
+        elif seen[0][1] == "n":
+            count["leg to the satellite blocked there"] += 1
+        elif seen[0][1] == "u":
+            count["leg to the satellite unobserved there"] += 1
+        elif float(seen[1]) >= 179.9:
+            count["no valid plane there"] += 1
+        else:
+            count["mirror error above the tolerance there"] += 1
+    print(f"why the other run rejected the winner's azimuth: {dict(count)}")
 
 
 SYSTEMS = {"1": "G", "2": "R", "3": "E", "4": "C", "5": "J"}
@@ -114,6 +158,10 @@ if __name__ == "__main__":
             summary(sky, sys.argv[2], gs)
     elif sys.argv[1] == "mirror":
         mirror(sys.argv[2], sys.argv[3])
+    elif sys.argv[1] == "mechanisms":
+        mechanisms(sys.argv[2], sys.argv[3])
+    elif sys.argv[1] == "normals":
+        normals(sys.argv[2])
     elif sys.argv[1] == "bands":
         bands(sys.argv[2], sys.argv[3])
     else:

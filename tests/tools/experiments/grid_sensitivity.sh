@@ -1,5 +1,5 @@
 #!/bin/bash
-# grid_sensitivity.sh <work-dir> [seed (default 1)] [duration-s (default 60)]
+# grid_sensitivity.sh <work-dir> [seed (default 1)] [duration-s (default 60)] [deep seeds (default "1 2")]
 #
 # The grid-sensitivity experiments of docs/registration.md "Grid sensitivity:
 # where it is" (not in the product: grid_sensitivity.patch next to this script
@@ -13,10 +13,12 @@
 # tests/tools/grid_shift_agreement.sh for each config and summarises
 # (grid_sensitivity.py); then the mirror errors where only one of the true-pose
 # and first shifted-grid runs found a reflector, and the delay errors of the
-# best-aligned candidate by its mirror error (grid_sensitivity.py bands).
+# best-aligned candidate by its mirror error (grid_sensitivity.py bands), the
+# winners' normals (normals), and CR-WLS/WLS of the shipped rule against the
+# best-aligned rule on 300 s `deep` drives.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd); root=$(cd "$here/../../.." && pwd)
-work=$(mkdir -p "$1" && cd "$1" && pwd); seed=${2:-1}; dur=${3:-60}
+work=$(mkdir -p "$1" && cd "$1" && pwd); seed=${2:-1}; dur=${3:-60}; deep_seeds=${4:-"1 2"}
 export SKYRAY_SHARED_DATA=${SKYRAY_SHARED_DATA:-$root/../shared/data}
 src="$work/src"
 if [ ! -d "$src" ]; then
@@ -42,3 +44,20 @@ done
 python3 "$here/grid_sensitivity.py" summary "$ds" "${dirs[@]}"
 python3 "$here/grid_sensitivity.py" mirror "$work/gs_base/run_truth.err" "$work/gs_base/run_shifta.err"
 python3 "$here/grid_sensitivity.py" bands "$ds" "$work/gs_base/run_truth.err"
+python3 "$here/grid_sensitivity.py" normals "$work/gs_base/run_truth.err"
+python3 "$here/grid_sensitivity.py" mechanisms "$work/gs_base/run_truth.err" "$work/gs_base/run_shifta.err"
+ratio() {  # ratio <report.md>: CR-WLS / WLS mean and median
+  awk -F'|' '$2 ~ /^ wls / {wm=$6; wd=$8} $2 ~ /^ cr-wls / {cm=$6; cd=$8} END {printf "CR/WLS mean %.3f median %.3f", cm/wm, cd/wd}' "$1"
+}
+for s in $deep_seeds; do
+  dd="$work/deep$s"
+  [ -f "$dd/dataset.yaml" ] || "$SKYRAY" sim deep --seed "$s" --duration-s 300 --out "$dd" >/dev/null
+  for c in "base:" "best75:map: {specular_pick_best: true, specular_tolerance_deg: 7.5}" \
+           "best10:map: {specular_pick_best: true, specular_tolerance_deg: 10}"; do
+    name=${c%%:*}; keys=${c#*:}; out="$work/run_deep${s}_$name"; args=()
+    if [ -n "$keys" ]; then echo "$keys" > "$out.yaml"; args=(--config "$out.yaml"); fi
+    "$SKYRAY" run "$dd" ${args[@]+"${args[@]}"} --out "$out" >"$out.log" 2>&1
+    "$SKYRAY" eval "$dd" "$out" --out "$out/rep" >/dev/null
+    echo "deep seed $s 300 s, $name: $(ratio "$out/rep/report.md")"
+  done
+done
