@@ -88,9 +88,15 @@ bool unobserved_above_column(const SlidingWindowMap& map, std::uint32_t depth, c
       z = brick_lo - 1;
       continue;
     }
-    for (; z >= lo; --z) {
-      below.z = z;
-      if (!brick_has(*b, below)) continue;
+    // The column's occupancy in this brick, limited to [lo, z]; its occupied
+    // voxels are visited top-down by their highest set bit instead of testing
+    // each voxel (the walk was ~15 % of the sweep's time in perf; same order,
+    // so the same answer).
+    std::uint32_t col = column_bits(*b, below) & bit_range(lo - brick_lo, z - brick_lo);
+    while (col != 0) {
+      const int top = highest_bit(col);
+      col &= ~(1u << top);
+      below.z = brick_lo + top;
       const VoxelSlot* s = map.grid().find(below);
       if (s == nullptr) continue;
       if (brick_nibble(*b, below) == 0) {
@@ -104,6 +110,7 @@ bool unobserved_above_column(const SlidingWindowMap& map, std::uint32_t depth, c
       // crossed the voxel above it, or the field of view reached over it.
       return s->above_free_seq == 0 || s->above_free_seq < oldest;
     }
+    z = lo - 1;
   }
   return false;
 }

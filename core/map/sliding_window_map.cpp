@@ -344,16 +344,23 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
       grid_.carve(dda.key, seq);
     } else if (unobs) {
       // An empty voxel seen free: tell the nearest occupied voxel below (within
-      // the column depth the march looks down) that the space above it is observed (b).
+      // the column depth the march looks down, and this brick or the one below)
+      // that the space above it is observed (b). Depth d below is z index
+      // in_brick - d of this brick, then in_brick + 8 - d of the one below;
+      // the column bits give the highest occupied one at once.
       const std::int32_t in_brick = dda.key.z & ((1 << kBrickShift) - 1);
-      for (std::int32_t d = 1; d <= depth; ++d) {
-        const VoxelKey below{dda.key.x, dda.key.y, dda.key.z - d};
-        const BrickSlot* b = d <= in_brick ? cur : (d <= in_brick + (1 << kBrickShift) ? below_brick : nullptr);
-        if (d > in_brick + (1 << kBrickShift)) break;
-        if (b != nullptr && brick_has(*b, below)) {
-          grid_.mark_above_free(below, seq);
-          break;
-        }
+      const std::int32_t d_max = depth < in_brick + 8 ? depth : in_brick + 8;
+      const std::int32_t base_z = dda.key.z - in_brick;
+      const std::uint32_t here =
+          cur == nullptr ? 0u : column_bits(*cur, dda.key) & bit_range(in_brick - (d_max < in_brick ? d_max : in_brick),
+                                                                      in_brick - 1);
+      const std::uint32_t under =
+          below_brick == nullptr || d_max <= in_brick ? 0u
+                                                      : column_bits(*below_brick, dda.key) & bit_range(in_brick + 8 - d_max, 7);
+      if (here != 0) {
+        grid_.mark_above_free(VoxelKey{dda.key.x, dda.key.y, base_z + highest_bit(here)}, seq);
+      } else if (under != 0) {
+        grid_.mark_above_free(VoxelKey{dda.key.x, dda.key.y, base_z - 8 + highest_bit(under)}, seq);
       }
     }
     dda.next();

@@ -75,6 +75,30 @@ inline bool brick_has(const BrickSlot& b, const VoxelKey& k) {
   const std::uint32_t i = bit_in_brick(k);
   return ((b.bits[i >> 6] >> (i & 63)) & 1u) != 0;
 }
+/// Occupancy of k's (x, y) column in brick b as 8 bits: bit i is the voxel at
+/// z index (k.z & ~7) + i. The 8 words of b.bits hold one z layer each, so this
+/// reads one cache line and replaces up to 8 brick_has() tests in column walks.
+inline std::uint32_t column_bits(const BrickSlot& b, const VoxelKey& k) {
+  const auto pos = static_cast<std::uint32_t>((k.x & 7) | ((k.y & 7) << 3));
+  std::uint32_t col = 0;
+  for (std::uint32_t w = 0; w < 8; ++w) col |= static_cast<std::uint32_t>((b.bits[w] >> pos) & 1u) << w;
+  return col;
+}
+/// Bits lo..hi (0 <= lo, hi <= 7) set; empty when lo > hi.
+constexpr std::uint32_t bit_range(int lo, int hi) {
+  return lo > hi ? 0u : ((2u << hi) - 1u) & ~((1u << lo) - 1u);
+}
+/// Index of the highest set bit of a non-zero x < 256.
+inline int highest_bit(std::uint32_t x) {
+#if defined(__GNUC__)
+  return 31 - __builtin_clz(x);
+#else
+  int i = 7;
+  while ((x >> i) == 0) --i;
+  return i;
+#endif
+}
+
 /// Effective count of voxel k (in brick b) saturated at kNibbleSaturated.
 inline std::uint32_t brick_nibble(const BrickSlot& b, const VoxelKey& k) {
   const std::uint32_t i = bit_in_brick(k);
