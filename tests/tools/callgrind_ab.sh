@@ -1,0 +1,31 @@
+#!/bin/bash
+# callgrind_ab.sh <base-commit> <new-commit> <work-dir>
+#
+# Instruction counts of the map's hot paths at two commits (deterministic, so
+# they show a few-percent change that wall time on a shared VM cannot):
+# march_from over test_map_march_reference's rays, carve_frame over
+# test_map_beyond_paper's scenes. Builds both commits (Release, -g1) in
+# worktrees under <work-dir>. Needs valgrind (apt-get install valgrind; a
+# measuring tool, not part of the test command). docs/map.md quotes its output.
+set -euo pipefail
+base=$1; new=$2; work=$(mkdir -p "$3" && cd "$3" && pwd)
+root=$(cd "$(dirname "$0")/../.." && pwd)
+command -v valgrind >/dev/null || { echo "callgrind_ab: needs valgrind (apt-get install valgrind)" >&2; exit 2; }
+count() {  # count <binary> <function pattern>: instructions inside the function (and what it calls)
+  local out="$work/cg.$$.out"
+  valgrind --tool=callgrind --collect-atstart=no --toggle-collect="$2" --callgrind-out-file="$out" "$1" >/dev/null 2>&1
+  awk '/^summary:/ {print $2}' "$out"; rm -f "$out"
+}
+declare -A n
+for c in "$base" "$new"; do
+  src="$work/src_$c"
+  [ -d "$src" ] || git -C "$root" worktree add --detach "$src" "$c" >/dev/null 2>&1
+  cmake -S "$src" -B "$work/build_$c" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-g1 -DSKYRAY_BENCH=OFF >/dev/null
+  cmake --build "$work/build_$c" --target test_map_march_reference test_map_beyond_paper >/dev/null
+  n[$c,march]=$(count "$work/build_$c/tests/unit/map/test_map_march_reference" 'skyray::RayMarcher::march_from*')
+  n[$c,carve]=$(count "$work/build_$c/tests/unit/map/test_map_beyond_paper" 'skyray::SlidingWindowMap::carve_frame*')
+done
+for k in march carve; do
+  awk -v k="$k" -v a="${n[$base,$k]}" -v b="${n[$new,$k]}" -v ca="$base" -v cb="$new" \
+    'BEGIN {printf "%s: %s %.0f -> %s %.0f instructions (%+.1f %%)\n", k, ca, a, cb, b, 100 * (b - a) / a}'
+done
