@@ -1,5 +1,6 @@
 #include "core/map/sliding_window_map.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/map/voxel_dda.hpp"
@@ -348,19 +349,19 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
       // that the space above it is observed (b). Depth d below is z index
       // in_brick - d of this brick, then in_brick + 8 - d of the one below;
       // the column bits give the highest occupied one at once.
-      const std::int32_t in_brick = dda.key.z & ((1 << kBrickShift) - 1);
-      const std::int32_t d_max = depth < in_brick + 8 ? depth : in_brick + 8;
+      constexpr std::int32_t kEdge = 1 << kBrickShift;
+      const std::int32_t in_brick = dda.key.z & (kEdge - 1);
+      const std::int32_t d_max = std::min(depth, in_brick + kEdge);
       const std::int32_t base_z = dda.key.z - in_brick;
       const std::uint32_t here =
-          cur == nullptr ? 0u : column_bits(*cur, dda.key) & bit_range(in_brick - (d_max < in_brick ? d_max : in_brick),
-                                                                      in_brick - 1);
-      const std::uint32_t under =
-          below_brick == nullptr || d_max <= in_brick ? 0u
-                                                      : column_bits(*below_brick, dda.key) & bit_range(in_brick + 8 - d_max, 7);
+          cur == nullptr ? 0u : column_bits(*cur, dda.key) & bit_range(std::max(in_brick - d_max, std::int32_t{0}), in_brick - 1);
+      const std::uint32_t under = below_brick == nullptr || d_max <= in_brick
+                                      ? 0u
+                                      : column_bits(*below_brick, dda.key) & bit_range(in_brick + kEdge - d_max, kEdge - 1);
       if (here != 0) {
         grid_.mark_above_free(VoxelKey{dda.key.x, dda.key.y, base_z + highest_bit(here)}, seq);
       } else if (under != 0) {
-        grid_.mark_above_free(VoxelKey{dda.key.x, dda.key.y, base_z - 8 + highest_bit(under)}, seq);
+        grid_.mark_above_free(VoxelKey{dda.key.x, dda.key.y, base_z - kEdge + highest_bit(under)}, seq);
       }
     }
     dda.next();
