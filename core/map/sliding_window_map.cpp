@@ -248,16 +248,20 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
   for (std::uint32_t i = 0; i < group_.size(); ++i) {
     if (i + kPrefetchAhead < group_.size()) grid_.prefetch(unpack_voxel_key(group_.entry(i + kPrefetchAhead).key));
     ScratchEntry& e = group_.entry(i);
-    if (grid_.add(unpack_voxel_key(e.key), e.count, e.sum_cm, seq) != Status::kOk) {
+    const VoxelKey k = unpack_voxel_key(e.key);
+    // Observed above only if this frame saw no point right above it either
+    // (else the column goes on, and that voxel may later be retired as a
+    // transient return when the field of view's edge has moved past it). The
+    // mark is written by add() itself, in the slot it has just found.
+    bool above_free = false;
+    if ((e.flags & (kScratchFovInside | kScratchFovEdge)) == kScratchFovInside) {
+      VoxelKey up = k;
+      ++up.z;
+      above_free = group_.find(pack_voxel_key(up)) == nullptr;
+    }
+    if (grid_.add(k, e.count, e.sum_cm, seq, above_free) != Status::kOk) {
       e.flags |= kScratchRefused;
       rep.refused_by_grid += e.count;
-    } else if ((e.flags & (kScratchFovInside | kScratchFovEdge)) == kScratchFovInside) {
-      // Observed above only if this frame saw no point right above it either
-      // (else the column goes on, and that voxel may later be retired as a
-      // transient return when the field of view's edge has moved past it).
-      VoxelKey up = unpack_voxel_key(e.key);
-      ++up.z;
-      if (group_.find(pack_voxel_key(up)) == nullptr) grid_.mark_above_free(unpack_voxel_key(e.key), seq);
     }
   }
   if (rep.refused_by_grid > 0) {
@@ -358,10 +362,11 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
       const std::uint32_t under = below_brick == nullptr || d_max <= in_brick
                                       ? 0u
                                       : column_bits(*below_brick, dda.key) & bit_range(in_brick + kEdge - d_max, kEdge - 1);
+      // The column bits were read from the voxel's own brick: it is occupied.
       if (here != 0) {
-        grid_.mark_above_free(VoxelKey{dda.key.x, dda.key.y, base_z + highest_bit(here)}, seq);
+        grid_.mark_above_free_occupied(VoxelKey{dda.key.x, dda.key.y, base_z + highest_bit(here)}, seq);
       } else if (under != 0) {
-        grid_.mark_above_free(VoxelKey{dda.key.x, dda.key.y, base_z - kEdge + highest_bit(under)}, seq);
+        grid_.mark_above_free_occupied(VoxelKey{dda.key.x, dda.key.y, base_z - kEdge + highest_bit(under)}, seq);
       }
     }
     dda.next();

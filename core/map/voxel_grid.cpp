@@ -134,7 +134,8 @@ const VoxelSlot* VoxelGrid::find(const VoxelKey& k) const {
   return i < 0 ? nullptr : &slots_[static_cast<std::size_t>(i)];
 }
 
-Status VoxelGrid::add(const VoxelKey& k, std::uint32_t n, const std::int32_t s_cm[3], std::uint32_t seq) {
+Status VoxelGrid::add(const VoxelKey& k, std::uint32_t n, const std::int32_t s_cm[3], std::uint32_t seq,
+                      bool above_free) {
   if (n == 0) return Status::kOk;
   if (!voxel_key_in_range(k)) return Status::kInvalidArgument;
   const std::uint64_t w = pack_voxel_key(k);
@@ -146,6 +147,7 @@ Status VoxelGrid::add(const VoxelKey& k, std::uint32_t n, const std::int32_t s_c
       if (s.free_seq != 0) s.first_seq = seq;  // back after being carved: a new presence
       s.hit_seq = seq;
       s.free_seq = 0;
+      if (above_free && seq > s.above_free_seq) s.above_free_seq = seq;
       for (int a = 0; a < 3; ++a) s.sum_cm[a] += s_cm[a];
       BrickSlot* b = brick_of_voxel(k);
       if (b != nullptr) set_nibble(b, k, s.count);
@@ -164,7 +166,7 @@ Status VoxelGrid::add(const VoxelKey& k, std::uint32_t n, const std::int32_t s_c
       s.hit_seq = seq;
       s.first_seq = seq;
       s.free_seq = 0;
-      s.above_free_seq = 0;
+      s.above_free_seq = above_free ? seq : 0u;
       for (int a = 0; a < 3; ++a) s.sum_cm[a] = s_cm[a];
       ++stats_.occupied_voxels;
       if (d > stats_.longest_probe) stats_.longest_probe = d;
@@ -258,7 +260,10 @@ bool VoxelGrid::retire_transient(const VoxelKey& k, std::uint32_t frame_seq, std
 }
 
 void VoxelGrid::mark_above_free(const VoxelKey& k, std::uint32_t seq) {
-  if (!voxel_occupied(k)) return;
+  if (voxel_occupied(k)) mark_above_free_occupied(k, seq);
+}
+
+void VoxelGrid::mark_above_free_occupied(const VoxelKey& k, std::uint32_t seq) {
   const std::int64_t i = find_index(pack_voxel_key(k));
   if (i < 0) return;
   VoxelSlot& s = slots_[static_cast<std::size_t>(i)];

@@ -120,8 +120,11 @@ class VoxelGrid {
   void clear();
 
   /// Adds n points with offset sum s_cm to voxel k, stamping hit_seq. Returns
-  /// kCapacityExceeded (nothing changed) under the full policy.
-  Status add(const VoxelKey& k, std::uint32_t n, const std::int32_t s_cm[3], std::uint32_t seq);
+  /// kCapacityExceeded (nothing changed) under the full policy. above_free: also
+  /// record, as mark_above_free() would, that frame seq saw the voxel above k
+  /// free, in the same slot access (insert's field-of-view mark, beyond-paper (b)).
+  Status add(const VoxelKey& k, std::uint32_t n, const std::int32_t s_cm[3], std::uint32_t seq,
+             bool above_free = false);
   /// Removes what add() put there. kNotFound / kInvalidArgument mean an inconsistency.
   Status remove(const VoxelKey& k, std::uint32_t n, const std::int32_t s_cm[3]);
   /// Marks an existing voxel observed-free by frame seq (no-op when absent or
@@ -134,6 +137,10 @@ class VoxelGrid {
                         std::uint32_t now_seq);
   /// Records that frame seq saw the voxel above k free (no-op when k is absent).
   void mark_above_free(const VoxelKey& k, std::uint32_t seq);
+  /// The same for a voxel the caller knows is occupied (it read k's bit in k's
+  /// brick): skips the brick probe of the occupancy test, one of the two random
+  /// table accesses of a mark (the carving beams mark thousands per frame).
+  void mark_above_free_occupied(const VoxelKey& k, std::uint32_t seq);
 
   const VoxelSlot* find(const VoxelKey& k) const;
   /// Hints the cache about the slot and brick an add/remove of k will touch
