@@ -16,14 +16,15 @@
 //    (the decoder's points differ from the PCD floats by up to 2.7e-4 x range,
 //    docs/simulator.md), which moves some points across 0.5 m voxel faces, so a
 //    few satellites near a decision threshold change class. With the pcap:
-//    at least 95 % of satellite-epochs keep their class; WLS (which does not
+//    at least 98.5 % of satellite-epochs keep their class; WLS (which does not
 //    use the classes) stays within 1 cm everywhere, and every method within
 //    1 cm at every epoch whose classes all agree (CR-WLS within 0.1 m there:
 //    its NLOS delays come from the reflector points themselves).
-//    Measured: 295/300 classes (98.3 %); a 60 s drive gives 90.4 %: the
-//    skyray mode's free-space carving is that sensitive to mm-level point
-//    changes (median 0.9 mm, p99 6 mm between the PCD and decoded points).
-//    Without carving (paper mode) every class is equal: tested below.
+//    Measured (68b717a): 298/300 classes (99.3 %); a 60 s drive gives
+//    1152/1165 (98.9 %): free-space carving and the reflector search's
+//    specular check are sensitive to mm-level point changes (median 0.9 mm,
+//    p99 6 mm between the PCD and decoded points; docs/hal-io.md). In paper
+//    mode (no carving, closest candidate) every class is equal: tested below.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -328,7 +329,7 @@ TEST_F(StreamsE2e, TheSimulatorsStreamsDatasetMatchesWithinLidarQuantisation) {
               "worst on agreeing epochs %.4f m (cr-wls %.4f m)\n",
               c.same_class, c.sats, c.agreeing_epochs, c.epochs, c.worst_wls_m, c.worst_agreeing_m,
               c.worst_agreeing_crwls_m);
-  EXPECT_GE(static_cast<double>(c.same_class), 0.95 * static_cast<double>(c.sats));
+  EXPECT_GE(static_cast<double>(c.same_class), 0.985 * static_cast<double>(c.sats));
   EXPECT_LT(c.worst_wls_m, 0.01);
   EXPECT_LT(c.worst_agreeing_m, 0.01);
   EXPECT_LT(c.worst_agreeing_crwls_m, 0.1);
