@@ -62,27 +62,30 @@ struct BrickSlot {
   std::uint64_t key = kEmptyVoxelWord;  ///< pack_voxel_key(brick coordinates)
   std::uint32_t count = 0;              ///< occupied voxels in the brick
   std::uint32_t pad = 0;
-  std::uint64_t bits[8] = {0, 0, 0, 0, 0, 0, 0, 0};  ///< bit (x&7) + 8 (y&7) + 64 (z&7)
+  /// Occupancy, bit (z&7) + 8 (x&7) + 64 (y&7): a voxel column (fixed x, y) is
+  /// one byte, so the column walks of (b) read it with one shift (column_bits).
+  std::uint64_t bits[8] = {0, 0, 0, 0, 0, 0, 0, 0};
   std::uint8_t nibbles[256] = {};  ///< effective count of voxel i in nibble i (low nibble = even i), saturated at 15
 };
 static_assert(sizeof(BrickSlot) == 336, "brick slot layout");
 
 inline VoxelKey brick_of(const VoxelKey& k) { return VoxelKey{k.x >> kBrickShift, k.y >> kBrickShift, k.z >> kBrickShift}; }
+/// Index of voxel k inside its brick: z fastest, then x, then y (the layout of
+/// BrickSlot::bits and nibbles).
 inline std::uint32_t bit_in_brick(const VoxelKey& k) {
-  return static_cast<std::uint32_t>((k.x & 7) | ((k.y & 7) << 3) | ((k.z & 7) << 6));
+  return static_cast<std::uint32_t>((k.z & 7) | ((k.x & 7) << 3) | ((k.y & 7) << 6));
 }
 inline bool brick_has(const BrickSlot& b, const VoxelKey& k) {
   const std::uint32_t i = bit_in_brick(k);
   return ((b.bits[i >> 6] >> (i & 63)) & 1u) != 0;
 }
 /// Occupancy of k's (x, y) column in brick b as 8 bits: bit i is the voxel at
-/// z index (k.z & ~7) + i. The 8 words of b.bits hold one z layer each, so this
-/// reads one cache line and replaces up to 8 brick_has() tests in column walks.
+/// z index (k.z & ~7) + i. With z fastest in the layout the column is byte
+/// (x & 7) of word (y & 7): one shift replaces up to 8 brick_has() tests in the
+/// column walks (with z-major layers it was an 8-step gather, 9 % of the insert's
+/// instructions through the carving beams).
 inline std::uint32_t column_bits(const BrickSlot& b, const VoxelKey& k) {
-  const auto pos = static_cast<std::uint32_t>((k.x & 7) | ((k.y & 7) << 3));
-  std::uint32_t col = 0;
-  for (std::uint32_t w = 0; w < 8; ++w) col |= static_cast<std::uint32_t>((b.bits[w] >> pos) & 1u) << w;
-  return col;
+  return static_cast<std::uint32_t>((b.bits[k.y & 7] >> ((k.x & 7) * 8)) & 0xFFu);
 }
 /// Bits lo..hi (0 <= lo, hi <= 7) set; empty when lo > hi.
 constexpr std::uint32_t bit_range(int lo, int hi) {
