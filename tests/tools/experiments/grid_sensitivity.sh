@@ -20,13 +20,8 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd); root=$(cd "$here/../../.." && pwd)
 work=$(mkdir -p "$1" && cd "$1" && pwd); seed=${2:-1}; dur=${3:-60}; deep_seeds=${4:-"1 2"}
 export SKYRAY_SHARED_DATA=${SKYRAY_SHARED_DATA:-$root/../shared/data}
-src="$work/src"
-if [ ! -d "$src" ]; then
-  git -C "$root" worktree add --detach "$src" 60a7601 >/dev/null
-  git -C "$src" apply "$here/grid_sensitivity.patch"
-fi
-cmake -S "$src" -B "$work/build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSKYRAY_TESTS=OFF -DSKYRAY_BENCH=OFF >/dev/null
-cmake --build "$work/build" --target skyray skyray_compare_runs >/dev/null
+. "$here/patched_build.sh"
+patched_build "$work" 60a7601 "$here/grid_sensitivity.patch" skyray skyray_compare_runs
 export SKYRAY="$work/build/skyray"
 ds="$work/medium$seed"
 [ -f "$ds/dataset.yaml" ] || "$SKYRAY" sim medium --seed "$seed" --duration-s "$dur" --out "$ds" >/dev/null
@@ -38,7 +33,7 @@ dirs=()
 for c in "${configs[@]}"; do
   name=${c%%:*}; keys=${c#*:}; gs="$work/gs_$name"; args=()
   if [ -n "$keys" ]; then echo "$keys" > "$gs.yaml"; args=(--config "$gs.yaml"); fi
-  [ -f "$gs.txt" ] || bash "$src/tests/tools/grid_shift_agreement.sh" "$work/build" "$ds" "$gs" ${args[@]+"${args[@]}"} > "$gs.txt"
+  [ -f "$gs.txt" ] || bash "$work/src/tests/tools/grid_shift_agreement.sh" "$work/build" "$ds" "$gs" ${args[@]+"${args[@]}"} > "$gs.txt"
   dirs+=("$gs")
 done
 python3 "$here/grid_sensitivity.py" summary "$ds" "${dirs[@]}"

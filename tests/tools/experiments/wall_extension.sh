@@ -11,13 +11,8 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd); root=$(cd "$here/../../.." && pwd)
 work=$(mkdir -p "$1" && cd "$1" && pwd); seeds=${2:-"1 2"}; dur=${3:-120}
 export SKYRAY_SHARED_DATA=${SKYRAY_SHARED_DATA:-$root/../shared/data}
-src="$work/src"
-if [ ! -d "$src" ]; then
-  git -C "$root" worktree add --detach "$src" HEAD >/dev/null
-  git -C "$src" apply "$here/wall_extension.patch"
-fi
-cmake -S "$src" -B "$work/build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSKYRAY_TESTS=OFF -DSKYRAY_BENCH=OFF >/dev/null
-cmake --build "$work/build" --target skyray >/dev/null
+. "$here/patched_build.sh"
+patched_build "$work" HEAD "$here/wall_extension.patch" skyray
 sky="$work/build/skyray"
 # name: map keys added to the default skyray mode (MapParams fields of the patch).
 configs=(
