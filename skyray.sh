@@ -150,12 +150,20 @@ bench() {
   install_deps
   configure_build build -DCMAKE_BUILD_TYPE=Release -DSKYRAY_BENCH=ON
   mkdir -p build/bench
-  local b
+  # Provenance of the figures (docs/performance.md prints it): commit, date, load.
+  local commit dirty load_before b
+  commit=$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)
+  dirty=false
+  [ -n "$(git -C "$ROOT" status --porcelain --untracked-files=no 2>/dev/null)" ] && dirty=true
+  load_before=$(cut -d' ' -f1 /proc/loadavg 2>/dev/null || echo '?')
   while IFS= read -r b; do
     log "benchmark $(basename "$b")"
     SKYRAY_BENCH_SUMMARY="$ROOT/build/bench/summary.json" \
       "$b" --benchmark_out="build/bench/$(basename "$b").json" --benchmark_out_format=json
   done < <(find build/tests/bench -type f -name 'bench_*' -perm -u+x | sort)
+  printf '{"commit": "%s", "dirty": %s, "date": "%s", "cpus": %s, "load_before": "%s", "load_after": "%s"}\n' \
+    "$commit" "$dirty" "$(date -u +%Y-%m-%d)" "$(nproc)" "$load_before" \
+    "$(cut -d' ' -f1 /proc/loadavg 2>/dev/null || echo '?')" > build/bench/run_info.json
 }
 
 results() {
@@ -171,6 +179,7 @@ results() {
       echo; echo "## Map engine vs kd-tree (issue 3), from \`./skyray.sh bench\` (build/bench/summary.json)"; echo
       echo "Same run, same window, thread CPU time, one core; ratios < 1: the grid is faster/smaller."; echo
       python3 tests/tools/map_bench_table.py build/bench/summary.json
+      echo; echo "What each change gave, with its paired A/B runs and instruction counts: \`docs/map.md\` \"Measured\"."
     else
       echo; echo "Map engine table: run \`./skyray.sh bench\` first (no build/bench/summary.json)."
     fi

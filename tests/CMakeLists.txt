@@ -47,6 +47,7 @@ if(SKYRAY_TESTS)
   add_subdirectory(unit)
   if(NOT CMAKE_CROSSCOMPILING)
     add_subdirectory(realdata)  # needs rnx2rtkp and the host CLI
+    add_subdirectory(tools)     # the docs generators' own checks
   endif()
 endif()
 

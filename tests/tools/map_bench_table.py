@@ -1,9 +1,17 @@
 #!/usr/bin/env python3
 """Markdown table of the map benchmark (bench_map's summary.json, shape in
 ../shared/docs/cli.md): one row per engine, then the grid's ratios to each
-kd-tree peer of the same run. Usage: map_bench_table.py build/bench/summary.json"""
+kd-tree peer of the same run, then issue 3's targets judged from the same
+numbers and where the run came from (build/bench/run_info.json, written by
+`./skyray.sh bench`). Usage: map_bench_table.py build/bench/summary.json
+
+Everything printed is computed from those two files, so `./skyray.sh results`
+can regenerate docs/performance.md without losing anything; what each change
+gave (paired A/B runs, instruction counts) lives in docs/map.md "Measured"."""
 import json
 import sys
+
+from bench_provenance import provenance_line
 
 COLS = [("epoch_ms", "epoch ms"), ("los_us", "LOS us/ray"), ("sweep_ms", "sweep ms"),
         ("insert_evict_ms", "insert+evict ms"), ("memory_mb", "memory MB")]
@@ -15,6 +23,30 @@ def cell(v):
     if v is None:
         return ""
     return f"{v:.3g}" if abs(v) < 100 else f"{v:.0f}"
+
+
+# Issue 3, Done-when 3: the grid's targets on one core. insert+evict is per
+# 65 k points, counted as the points the window stores (returns after the ground
+# band and range filters: conservative, the insert also reads the dropped ones), so
+# its figure is scaled to 65 k before judging.
+TARGETS = [("epoch_ms", "epoch queries", 5.0, "ms"), ("los_us", "LOS per ray", 0.3, "us"),
+           ("sweep_ms", "360 deg sweep", 0.2, "ms"), ("insert_evict_65k_ms", "insert+evict per 65 k stored points", 0.3, "ms"),
+           ("carve_epoch_ms", "carving per 1 Hz epoch", 10.0, "ms"), ("memory_mb", "fixed memory", 110.0, "MB")]
+
+
+def targets_line(g):
+    per_frame = g.get("points", 0) / g["frames"] if g.get("frames") else 0
+    vals = dict(g)
+    if per_frame > 0 and g.get("insert_evict_ms") is not None:
+        vals["insert_evict_65k_ms"] = g["insert_evict_ms"] * 65000.0 / per_frame
+    parts = []
+    for key, what, limit, unit in TARGETS:
+        v = vals.get(key)
+        if v is None:
+            parts.append(f"{what} <= {limit:g} {unit} (not measured)")
+        else:
+            parts.append(f"{what} <= {limit:g} {unit}: {cell(v)} ({'met' if v <= limit else 'not met'})")
+    return "Targets for the grid (issue 3): " + "; ".join(parts) + "."
 
 
 def main(path):
@@ -35,6 +67,10 @@ def main(path):
         r = s.get(f"ratios_vs_{peer}")
         if r:
             print(f"| grid / {NAMES.get(peer, peer)} | " + " | ".join(cell(r.get(k)) for k, _ in COLS) + " |")
+    print()
+    print(targets_line(g))
+    print()
+    print(provenance_line(path))
 
 
 if __name__ == "__main__":

@@ -7,6 +7,8 @@ the ratios compare benchmarks of the same run."""
 import json
 import sys
 
+from bench_provenance import provenance_line
+
 TARGET_MS = 15.0
 
 
@@ -42,6 +44,8 @@ def main(path):
     print(f"Target: whole epoch <= {TARGET_MS:.0f} ms: {verdict} ({epoch_ms:.1f} ms; "
           f"{10 * whole['insert_ms_per_frame']:.1f} ms of it is inserting the 10 sweeps). "
           f"A 300 s drive: {300 * epoch_ms / 1e3:.1f} s CPU in the pipeline.")
+    print()
+    print(provenance_line(path))
 
 
 if __name__ == "__main__":
