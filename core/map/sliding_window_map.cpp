@@ -363,10 +363,11 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
                                       ? 0u
                                       : column_bits(*below_brick, dda.key) & bit_range(in_brick + kEdge - d_max, kEdge - 1);
       // The column bits were read from the voxel's own brick: it is occupied.
-      if (here != 0) {
-        grid_.mark_above_free_occupied(VoxelKey{dda.key.x, dda.key.y, base_z + highest_bit(here)}, seq);
-      } else if (under != 0) {
-        grid_.mark_above_free_occupied(VoxelKey{dda.key.x, dda.key.y, base_z - kEdge + highest_bit(under)}, seq);
+      // A top this frame already marked is skipped (the mark would store the same seq).
+      if (here != 0 || under != 0) {
+        const VoxelKey top{dda.key.x, dda.key.y,
+                           here != 0 ? base_z + highest_bit(here) : base_z - kEdge + highest_bit(under)};
+        if (!marked_tops_.test_and_set(pack_voxel_key(top))) grid_.mark_above_free_occupied(top, seq);
       }
     }
     dda.next();
@@ -378,6 +379,8 @@ void SlidingWindowMap::carve_frame(const LidarFrameInput& in, std::uint32_t seq,
   Eigen::Matrix3d r;
   if (!usable_rotation(in.q_map_lidar, params_.quat_norm_tolerance, &r)) return;
   const Eigen::Vector3d& t = in.t_map_lidar_m;
+  // Only this call's marks may be skipped: nothing adds or removes voxels while it runs.
+  marked_tops_.clear();
   // Even subsampling to the beam budget bounds the cost per frame whatever the sensor density.
   const std::size_t total = in.points.size() + in.no_return_dirs.size();
   const std::size_t budget = params_.carve_beams_per_frame;

@@ -24,6 +24,7 @@
 #include "core/common/span.hpp"
 #include "core/common/status.hpp"
 #include "core/map/frame_scratch.hpp"
+#include "core/map/recent_key_filter.hpp"
 #include "core/map/lidar_frame.hpp"
 #include "core/map/map_params.hpp"
 #include "core/map/point_ring.hpp"
@@ -121,6 +122,9 @@ class SlidingWindowMap {
   FrameScratch downsample_;
   Span<PackedPoint> point_scratch_;
   Span<std::uint32_t> point_entry_;
+  /// Column tops the current carve_frame() call has marked observed (b): a repeated
+  /// mark by the same frame changes nothing, so it skips the table probe.
+  RecentKeyFilter<12> marked_tops_;
   bool has_downsample_ = false;
   std::uint32_t next_seq_ = 1;
   MapStats stats_;
