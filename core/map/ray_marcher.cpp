@@ -43,14 +43,23 @@ class BrickCache {
 
  private:
   static constexpr int kEntries = 4;
-  /// Moves entry i to the front (most recently used first).
+  /// Moves entry i (1 <= i < kEntries) to the front (most recently used first).
+  /// Written out for 4 entries: gcc turned the shifting loop into a libc
+  /// memmove call, 7.6 % of process_epoch's instructions (callgrind, 10 s drive).
   const BrickSlot* promote(int i) {
+    static_assert(kEntries == 4, "promote() is written out for 4 entries");
     const std::uint64_t w = key_[i];
     const BrickSlot* p = slot_[i];
-    for (int j = i; j > 0; --j) {
-      key_[j] = key_[j - 1];
-      slot_[j] = slot_[j - 1];
+    if (i >= 3) {
+      key_[3] = key_[2];
+      slot_[3] = slot_[2];
     }
+    if (i >= 2) {
+      key_[2] = key_[1];
+      slot_[2] = slot_[1];
+    }
+    key_[1] = key_[0];
+    slot_[1] = slot_[0];
     key_[0] = w;
     slot_[0] = p;
     return p;
@@ -148,6 +157,12 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
     while (k_top > 0 && above(k_top - 1)) --k_top;             // rounding: at most a step or two
     while (k_top < n_steps && !above(k_top)) ++k_top;
   }
+  // Per brick of the block base: is the brick empty, and (with (b)) does its
+  // column hold points below? Both depend on the brick alone, so consecutive
+  // steps in one brick reuse them instead of re-reading the brick torus (up to
+  // three scattered loads into a 2 MB array per step).
+  std::uint64_t memo_brick = kEmptyVoxelWord;
+  bool memo_empty = false, memo_look_down = false;
   std::uint32_t k = 0;
   for (; k < n_steps; ++k) {
     const double d = start_m + k * step;
@@ -164,8 +179,18 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
                            (b.y >> kBrickShift) == ((b.y + NB - 1) >> kBrickShift) &&
                            (b.z >> kBrickShift) == ((b.z + NB - 1) >> kBrickShift);
     // With (b) on, a climbing ray over an occupied brick must look down into it.
-    const bool look_down = unobs && column_bricks_below(g, b, prm.unobserved_column_depth);
-    if (one_brick && !g.brick_occupied(b) && !look_down) {
+    // Only a block inside one brick asks (the two tests below), so only it pays.
+    bool look_down = false;
+    if (one_brick) {
+      const std::uint64_t bw = pack_voxel_key(brick_of(b));
+      if (bw != memo_brick) {
+        memo_brick = bw;
+        memo_empty = !g.brick_occupied(b);
+        memo_look_down = unobs && column_bricks_below(g, b, prm.unobserved_column_depth);
+      }
+      look_down = memo_look_down;
+    }
+    if (one_brick && memo_empty && !look_down) {
       if (k < profile.size()) profile[k] = 0;
       // Skip every step whose block stays in this empty brick: block base in
       // [B0, B0+8-n] per axis <=> p in [(B0+off) v, (B0+9-n+off) v).
@@ -312,9 +337,10 @@ MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3
       break;
     }
     ++r.steps;
-    const bool look_down =
-        prm.unobserved_outcome && climbing && column_bricks_below(g, dda.key, prm.unobserved_column_depth);
-    if (!g.brick_occupied(dda.key) && !look_down) {
+    // (b): a climbing ray over an occupied column must look down into it; asked
+    // only of an empty brick (an occupied one is traversed anyway).
+    if (!g.brick_occupied(dda.key) &&
+        !(prm.unobserved_outcome && climbing && column_bricks_below(g, dda.key, prm.unobserved_column_depth))) {
       const Eigen::Vector3d lo((dda.key.x >> kBrickShift) * brick_m, (dda.key.y >> kBrickShift) * brick_m,
                                (dda.key.z >> kBrickShift) * brick_m);
       const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m);

@@ -4,9 +4,10 @@
 # Instruction counts of the map's hot paths at two commits (deterministic, so
 # they show a few-percent change that wall time on a shared VM cannot):
 # march_from over test_map_march_reference's rays, carve_frame over
-# test_map_beyond_paper's scenes, and insert_frame (voxelise, evict, transient
-# pass, carving) over the frames of a simulated 10 s `medium` drive replayed by
-# `skyray run` (real HDL-32E density). Builds both commits (Release, -g1) in
+# test_map_beyond_paper's scenes, and, over a simulated 10 s `medium` drive
+# replayed by `skyray run` (real HDL-32E density), insert_frame (voxelise, evict,
+# transient pass, carving) and process_epoch (the epochs' LOS marches and
+# reflector sweeps on that real map, plus the solves). Builds both commits (Release, -g1) in
 # worktrees under <work-dir>. Needs valgrind (apt-get install valgrind; a
 # measuring tool, not part of the test command) and ../shared/data for the
 # simulator's ephemerides. docs/map.md quotes its output.
@@ -31,8 +32,9 @@ for c in "$base" "$new"; do
   drive="$work/drive10"
   [ -f "$drive/dataset.yaml" ] || "$work/build_$c/skyray" sim medium --seed 1 --duration-s 10 --out "$drive" >/dev/null
   n[$c,insert]=$(count "$work/build_$c/skyray" 'skyray::SlidingWindowMap::insert_frame*' run "$drive" --out "$work/run_$c")
+  n[$c,epoch]=$(count "$work/build_$c/skyray" 'skyray::NlosPipeline::process_epoch*' run "$drive" --out "$work/run_$c")
 done
-for k in march carve insert; do
+for k in march carve insert epoch; do
   awk -v k="$k" -v a="${n[$base,$k]}" -v b="${n[$new,$k]}" -v ca="$base" -v cb="$new" \
     'BEGIN {printf "%s: %s %.0f -> %s %.0f instructions (%+.1f %%)\n", k, ca, a, cb, b, 100 * (b - a) / a}'
 done
