@@ -7,8 +7,10 @@
 // (beyond-paper (b)); the 32 beams of one firing cross the same columns near
 // the sensor, so about 88 % of a frame's ~49 k marks hit a voxel the same frame
 // already marked (10 s `medium` drive, 4.87 M marks, 4.27 M repeats). Each mark
-// is a probe into a table of tens of MB; this filter answers most of them from
-// 32 KB.
+// is a probe into a table of tens of MB; a 512-slot filter (4 KB) answers 80 %
+// of them. The repeats come within a few beams of each other, so a larger
+// filter gains little: 4096 slots saved 0.4 % more instructions but took enough
+// L1 to add 5 % D1 misses (callgrind's cache model).
 #pragma once
 #include <array>
 #include <cstdint>

@@ -124,7 +124,7 @@ class SlidingWindowMap {
   Span<std::uint32_t> point_entry_;
   /// Column tops the current carve_frame() call has marked observed (b): a repeated
   /// mark by the same frame changes nothing, so it skips the table probe.
-  RecentKeyFilter<12> marked_tops_;
+  RecentKeyFilter<9> marked_tops_;
   bool has_downsample_ = false;
   std::uint32_t next_seq_ = 1;
   MapStats stats_;
