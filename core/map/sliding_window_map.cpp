@@ -132,10 +132,15 @@ VoxelKey SlidingWindowMap::key_of(const Eigen::Vector3d& p) const {
   return VoxelKey{voxel_index(p.x(), inv_voxel_), voxel_index(p.y(), inv_voxel_), voxel_index(p.z(), inv_voxel_)};
 }
 
-void SlidingWindowMap::group_frame(const FrameRecord& f, Span<const PackedPoint> pts) {
+void SlidingWindowMap::group_frame(const FrameRecord& f, Span<const PackedPoint> pts, std::int64_t reach2_cm2) {
   group_.reset();
   const double v = params_.voxel_size_m;
+  const bool limited = reach2_cm2 != std::numeric_limits<std::int64_t>::max();
   for (const PackedPoint& pp : pts) {
+    // Stored as cm offsets from the sensor: the range test is integer arithmetic.
+    if (limited && std::int64_t{pp.x_cm} * pp.x_cm + std::int64_t{pp.y_cm} * pp.y_cm +
+                           std::int64_t{pp.z_cm} * pp.z_cm > reach2_cm2)
+      continue;
     VoxelKey k;
     std::int32_t off[3];
     locate_stored(f.origin_m, pp, inv_voxel_, v, &k, off);
@@ -303,25 +308,15 @@ void SlidingWindowMap::retire_transient_returns(std::uint32_t seq, InsertReport*
   if (f.seq + delay != seq) return;  // a gap (reset) in between: nothing to compare
   // Only the frame's voxel keys matter here, and only of voxels whose centre is
   // within transient_max_range_m. Such a voxel holds no point farther from the
-  // sensor than that plus half its diagonal, so farther points (stored as cm
-  // offsets from the sensor: an integer test) skip the voxel arithmetic. The
-  // points of a voxel are stored together, so the kept ones still form runs.
-  const double v = params_.voxel_size_m;
+  // sensor than that plus half its diagonal, so farther points skip the voxel
+  // arithmetic. The points of a voxel are stored together, so the kept ones
+  // still form runs.
   // fabs: the centre test below squares the range, so a negative one acts as its magnitude.
-  const double reach_cm = 100.0 * (std::fabs(params_.transient_max_range_m) + 0.8661 * v) + 1.0;
+  const double reach_cm = 100.0 * (std::fabs(params_.transient_max_range_m) + 0.8661 * params_.voxel_size_m) + 1.0;
   // Beyond int16 offsets (or NaN): no point is far enough to skip.
   const std::int64_t reach2_cm2 = reach_cm < 60000.0 ? static_cast<std::int64_t>(reach_cm * reach_cm) + 1
                                                      : std::numeric_limits<std::int64_t>::max();
-  group_.reset();
-  for (const PackedPoint& pp : ring_.frame_points(idx)) {
-    const std::int64_t d2 = std::int64_t{pp.x_cm} * pp.x_cm + std::int64_t{pp.y_cm} * pp.y_cm +
-                            std::int64_t{pp.z_cm} * pp.z_cm;
-    if (d2 > reach2_cm2) continue;
-    VoxelKey k;
-    std::int32_t off[3];
-    locate_stored(f.origin_m, pp, inv_voxel_, v, &k, off);
-    group_.append_run(pack_voxel_key(k), off);
-  }
+  group_frame(f, ring_.frame_points(idx), reach2_cm2);
   const double half = 0.5 * params_.voxel_size_m;
   const double max_r2 = params_.transient_max_range_m * params_.transient_max_range_m;
   for (std::uint32_t i = 0; i < group_.size(); ++i) {

@@ -20,14 +20,15 @@
 // docs/map.md).
 #pragma once
 #include <cstdint>
+#include <limits>
 
 #include "core/common/span.hpp"
 #include "core/common/status.hpp"
 #include "core/map/frame_scratch.hpp"
-#include "core/map/recent_key_filter.hpp"
 #include "core/map/lidar_frame.hpp"
 #include "core/map/map_params.hpp"
 #include "core/map/point_ring.hpp"
+#include "core/map/recent_key_filter.hpp"
 #include "core/map/voxel_grid.hpp"
 
 namespace skyray {
@@ -106,8 +107,10 @@ class SlidingWindowMap {
 
  private:
   /// The voxels of one stored frame (its points are stored grouped by voxel)
-  /// into group_, as runs: no hashing.
-  void group_frame(const FrameRecord& f, Span<const PackedPoint> pts);
+  /// into group_, as runs: no hashing. Points farther from the frame's sensor
+  /// than sqrt(reach2_cm2) cm are left out (the default keeps all).
+  void group_frame(const FrameRecord& f, Span<const PackedPoint> pts,
+                   std::int64_t reach2_cm2 = std::numeric_limits<std::int64_t>::max());
   VoxelKey key_of(const Eigen::Vector3d& p_m) const;
   void retire_transient_returns(std::uint32_t seq, InsertReport* report);
   void carve_ego_box(const Eigen::Matrix3d& r_map_lidar, const Eigen::Vector3d& t_m, std::uint32_t seq);
