@@ -10,21 +10,28 @@ namespace {
 bool finite_vec(const Eigen::Vector3d& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
 /// Cache of brick lookups: consecutive steps mostly stay in a few bricks (and
-/// the column look-down of (b) in the one below), so most steps cost no hash
+/// the column look-down of (b) in the ones below), so most steps cost no hash
 /// probe at all; voxel counts then come from the brick's nibbles.
+/// Direct-mapped on the brick coordinates' low bits (x, y: 1 bit, z: 2 bits), so
+/// a march's 2x2x2 block and a column walk 2-3 bricks down never evict each
+/// other. It was a 4-entry move-to-front list: the column walks alternating with
+/// the block kept reordering it, and the reordering stores were 15 % of
+/// process_epoch's instructions (callgrind, 10 s medium drive).
 class BrickCache {
  public:
-  explicit BrickCache(const VoxelGrid& g) : g_(&g) {}
+  explicit BrickCache(const VoxelGrid& g) : g_(&g) {
+    for (std::uint64_t& k : key_) k = kEmptyVoxelWord;
+  }
   const BrickSlot* get(const VoxelKey& voxel) {
-    // Brick coordinates packed into one word: one compare per entry.
-    const std::uint64_t w = pack_voxel_key(brick_of(voxel));
-    if (w == key_[0]) return slot_[0];
-    for (int i = 1; i < kEntries; ++i) {
-      if (w == key_[i]) return promote(i);
+    const VoxelKey b = brick_of(voxel);
+    // Brick coordinates packed into one word: one compare per lookup.
+    const std::uint64_t w = pack_voxel_key(b);
+    const auto i = static_cast<std::uint32_t>((b.x & 1) | ((b.y & 1) << 1) | ((b.z & 3) << 2));
+    if (key_[i] != w) {
+      key_[i] = w;
+      slot_[i] = g_->brick_occupied(voxel) ? g_->find_brick(voxel) : nullptr;
     }
-    key_[kEntries - 1] = w;
-    slot_[kEntries - 1] = g_->brick_occupied(voxel) ? g_->find_brick(voxel) : nullptr;
-    return promote(kEntries - 1);
+    return slot_[i];
   }
   /// Exact effective count of voxel k: the nibble, or the slot when it saturated.
   std::uint32_t effective(const VoxelKey& k) {
@@ -42,31 +49,10 @@ class BrickCache {
   }
 
  private:
-  static constexpr int kEntries = 4;
-  /// Moves entry i (1 <= i < kEntries) to the front (most recently used first).
-  /// Written out for 4 entries: gcc turned the shifting loop into a libc
-  /// memmove call, 7.6 % of process_epoch's instructions (callgrind, 10 s drive).
-  const BrickSlot* promote(int i) {
-    static_assert(kEntries == 4, "promote() is written out for 4 entries");
-    const std::uint64_t w = key_[i];
-    const BrickSlot* p = slot_[i];
-    if (i >= 3) {
-      key_[3] = key_[2];
-      slot_[3] = slot_[2];
-    }
-    if (i >= 2) {
-      key_[2] = key_[1];
-      slot_[2] = slot_[1];
-    }
-    key_[1] = key_[0];
-    slot_[1] = slot_[0];
-    key_[0] = w;
-    slot_[0] = p;
-    return p;
-  }
+  static constexpr int kEntries = 16;
   const VoxelGrid* g_;
-  std::uint64_t key_[kEntries] = {kEmptyVoxelWord, kEmptyVoxelWord, kEmptyVoxelWord, kEmptyVoxelWord};
-  const BrickSlot* slot_[kEntries] = {nullptr, nullptr, nullptr, nullptr};
+  std::uint64_t key_[kEntries];
+  const BrickSlot* slot_[kEntries] = {};
 };
 
 /// True when the empty voxel k sits right above an occupied column whose top
@@ -124,6 +110,63 @@ bool unobserved_above_column(const SlidingWindowMap& map, std::uint32_t depth, c
   return false;
 }
 
+/// Nibbles of brick voxel i and of the one above it (i + 1: z is fastest in the
+/// brick layout; the caller ensures z & 7 <= 6) as one byte, voxel i in the low
+/// half: one byte of the nibble array when i is even, the high half of one byte
+/// and the low half of the next when it is odd.
+inline std::uint32_t nibble_pair(const BrickSlot& b, std::uint32_t i) {
+  const std::uint32_t byte = i >> 1;
+  return (i & 1u) != 0 ? (std::uint32_t{b.nibbles[byte]} >> 4) | ((std::uint32_t{b.nibbles[byte + 1]} & 15u) << 4)
+                       : std::uint32_t{b.nibbles[byte]};
+}
+
+/// Adds a nibble pair to a block sum; saturated: one of them is "15 or more".
+inline void add_pair(std::uint32_t pair, std::uint32_t* n, bool* saturated) {
+  const std::uint32_t lo = pair & 15u, hi = pair >> 4;
+  *n += lo + hi;
+  *saturated = *saturated || lo == kNibbleSaturated || hi == kNibbleSaturated;
+}
+
+/// Sum of the nibbles of the 2x2x2 block with base voxel k, all inside brick b
+/// (the common case of a march step), and whether one of them saturated: the
+/// block's four (x, y) columns are four nibble pairs. Eight brick_nibble()
+/// calls, each with its own index arithmetic, were a quarter of the sweep's
+/// march instructions.
+inline std::uint32_t block2_nibble_sum(const BrickSlot& b, const VoxelKey& k, bool* saturated) {
+  const std::uint32_t i0 = bit_in_brick(k);
+  std::uint32_t n = 0;
+  *saturated = false;
+  for (std::uint32_t col = 0; col < 4; ++col) add_pair(nibble_pair(b, i0 + ((col & 1u) << 3) + ((col >> 1) << 6)), &n, saturated);
+  return n;
+}
+
+/// The same for a block that spans two bricks along some axis (a third of the
+/// steps): per (x, y) column one cached brick lookup, and a second one only
+/// when the column's z pair itself crosses into the brick above. Asking the
+/// cache for each of the 8 voxels, with the z crossing tested inside the loop,
+/// was the march's slowest code (perf: a stall reloading the voxel key).
+inline std::uint32_t block2_nibble_sum_across(BrickCache* cache, const VoxelKey& k, bool* saturated) {
+  std::uint32_t n = 0;
+  *saturated = false;
+  if ((k.z & 7) != 7) {
+    for (std::int32_t col = 0; col < 4; ++col) {
+      const VoxelKey q{k.x + (col & 1), k.y + (col >> 1), k.z};
+      const BrickSlot* bq = cache->get(q);
+      if (bq != nullptr) add_pair(nibble_pair(*bq, bit_in_brick(q)), &n, saturated);
+    }
+  } else {
+    for (std::int32_t col = 0; col < 4; ++col) {
+      const VoxelKey q{k.x + (col & 1), k.y + (col >> 1), k.z};
+      const VoxelKey up{q.x, q.y, k.z + 1};
+      const BrickSlot* bq = cache->get(q);
+      const BrickSlot* bu = cache->get(up);
+      add_pair((bq == nullptr ? 0u : brick_nibble(*bq, q)) | ((bu == nullptr ? 0u : brick_nibble(*bu, up)) << 4), &n,
+               saturated);
+    }
+  }
+  return n;
+}
+
 /// Alg. 2, fixed step, with an NB^3 voxel block (NB = 2: the 8 voxels nearest
 /// the point; NB = 3: its voxel and the 26 neighbours). NB is a template
 /// parameter so the block loops unroll (a run-time NB cost integer divisions per voxel).
@@ -162,6 +205,7 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
   // steps in one brick reuse them instead of re-reading the brick torus (up to
   // three scattered loads into a 2 MB array per step).
   std::uint64_t memo_brick = kEmptyVoxelWord;
+  const BrickSlot* memo_slot = nullptr;
   bool memo_empty = false, memo_look_down = false;
   std::uint32_t k = 0;
   for (; k < n_steps; ++k) {
@@ -185,7 +229,10 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
       const std::uint64_t bw = pack_voxel_key(brick_of(b));
       if (bw != memo_brick) {
         memo_brick = bw;
-        memo_empty = !g.brick_occupied(b);
+        // The brick itself, once per brick (the block reads its nibbles at every
+        // step in it); a torus alias (no slot) is as empty as an empty cell.
+        memo_slot = cache.get(b);
+        memo_empty = memo_slot == nullptr;
         memo_look_down = unobs && column_bricks_below(g, b, prm.unobserved_column_depth);
       }
       look_down = memo_look_down;
@@ -207,26 +254,28 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
       }
       continue;
     }
-    // One (cached) brick lookup serves the whole block in the common case.
-    const BrickSlot* brick = one_brick ? cache.get(b) : nullptr;
-    if (one_brick && brick == nullptr && !look_down) {  // torus alias: really empty
-      if (k < profile.size()) profile[k] = 0;
-      continue;
-    }
+    // One brick lookup per brick serves the whole block in the common case.
+    const BrickSlot* brick = one_brick ? memo_slot : nullptr;
     // N_k from the nibbles: exact unless one saturated, and then a lower bound
     // that already exceeds any threshold below 15 (near facades almost every
     // voxel holds more than 15 window points, so this saves the slot reads).
     std::uint32_t n = 0;
     bool saturated = false;
-    for (int dz = 0; dz < NB; ++dz) {
-      for (int dy = 0; dy < NB; ++dy) {
-        for (int dx = 0; dx < NB; ++dx) {
-          const VoxelKey q{b.x + dx, b.y + dy, b.z + dz};
-          const BrickSlot* bq = one_brick ? brick : cache.get(q);
-          if (bq == nullptr) continue;
-          const std::uint32_t c = brick_nibble(*bq, q);
-          n += c;
-          saturated = saturated || c == kNibbleSaturated;
+    if (NB == 2 && one_brick) {
+      if (brick != nullptr) n = block2_nibble_sum(*brick, b, &saturated);
+    } else if (NB == 2) {
+      n = block2_nibble_sum_across(&cache, b, &saturated);
+    } else {
+      for (int dz = 0; dz < NB; ++dz) {
+        for (int dy = 0; dy < NB; ++dy) {
+          for (int dx = 0; dx < NB; ++dx) {
+            const VoxelKey q{b.x + dx, b.y + dy, b.z + dz};
+            const BrickSlot* bq = one_brick ? brick : cache.get(q);
+            if (bq == nullptr) continue;
+            const std::uint32_t c = brick_nibble(*bq, q);
+            n += c;
+            saturated = saturated || c == kNibbleSaturated;
+          }
         }
       }
     }
