@@ -1,6 +1,7 @@
 #include "core/map/ray_marcher.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "core/map/voxel_dda.hpp"
 
@@ -183,7 +184,6 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
   const double top_z_m = (static_cast<double>(g.top_z_index()) + 2.0) * v;
   const bool climbing = u.z() >= 0.0;
   const auto n_steps = static_cast<std::uint32_t>(std::floor((prm.max_distance_m - start_m) / step)) + 1u;
-  const double brick_m = v * (1 << kBrickShift);
   const bool unobs = prm.unobserved_outcome && climbing;
   const double hz = std::sqrt(u.x() * u.x() + u.y() * u.y());  // horizontal share of a step
   // Block base: floor(p/v - 1/2) for 2x2x2, floor(p/v) - 1 for 3x3x3.
@@ -208,6 +208,20 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
   const BrickSlot* memo_slot = nullptr;
   bool memo_empty = false, memo_look_down = false;
   std::uint32_t k = 0;
+  const auto base_at = [&](const Eigen::Vector3d& pt) {
+    return VoxelKey{voxel_index(pt.x() * inv - off, 1.0), voxel_index(pt.y() * inv - off, 1.0),
+                    voxel_index(pt.z() * inv - off, 1.0)};
+  };
+  const auto block_base = [&](std::uint32_t j) { return base_at(o + (start_m + j * step) * u); };
+  const auto in_one_brick = [](const VoxelKey& b) {
+    return (b.x >> kBrickShift) == ((b.x + NB - 1) >> kBrickShift) &&
+           (b.y >> kBrickShift) == ((b.y + NB - 1) >> kBrickShift) &&
+           (b.z >> kBrickShift) == ((b.z + NB - 1) >> kBrickShift);
+  };
+  const auto block_inside = [&](const VoxelKey& b, const VoxelKey& brick) { return in_one_brick(b) && brick_of(b) == brick; };
+  const double inv_step = 1.0 / step;
+  const Eigen::Vector3d inv_u(u.x() != 0.0 ? 1.0 / u.x() : 0.0, u.y() != 0.0 ? 1.0 / u.y() : 0.0,
+                              u.z() != 0.0 ? 1.0 / u.z() : 0.0);
   for (; k < n_steps; ++k) {
     const double d = start_m + k * step;
     const Eigen::Vector3d pt = o + d * u;
@@ -217,11 +231,8 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
       break;
     }
     ++r.steps;
-    const VoxelKey b{voxel_index(pt.x() * inv - off, 1.0), voxel_index(pt.y() * inv - off, 1.0),
-                     voxel_index(pt.z() * inv - off, 1.0)};
-    const bool one_brick = (b.x >> kBrickShift) == ((b.x + NB - 1) >> kBrickShift) &&
-                           (b.y >> kBrickShift) == ((b.y + NB - 1) >> kBrickShift) &&
-                           (b.z >> kBrickShift) == ((b.z + NB - 1) >> kBrickShift);
+    const VoxelKey b = base_at(pt);
+    const bool one_brick = in_one_brick(b);
     // With (b) on, a climbing ray over an occupied brick must look down into it.
     // Only a block inside one brick asks (the two tests below), so only it pays.
     bool look_down = false;
@@ -241,14 +252,28 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
       if (k < profile.size()) profile[k] = 0;
       // Skip every step whose block stays in this empty brick: block base in
       // [B0, B0+8-n] per axis <=> p in [(B0+off) v, (B0+9-n+off) v).
-      const Eigen::Vector3d lo(((b.x >> kBrickShift) * 8 + off) * v, ((b.y >> kBrickShift) * 8 + off) * v,
-                               ((b.z >> kBrickShift) * 8 + off) * v);
-      const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m - (NB - 1) * v);
-      const double t_exit = ray_box_exit_m(o, u, lo, hi);
-      const double k_last = std::floor((t_exit - start_m) / step);  // last step still inside
-      if (k_last > static_cast<double>(k)) {
-        auto k_new = k_last >= static_cast<double>(n_steps) ? n_steps : static_cast<std::uint32_t>(k_last);
-        if (k_new >= k_top) k_new = k_top - 1;  // k < k_top here: step k was below the top
+      // The box exit, with the per-march inverse direction (four divisions per
+      // skip were a fifth of the sweep's time in perf), only estimates the last
+      // step inside; the step's own block base, computed as the loop computes
+      // it, decides. Steps are monotone along the ray and the box is convex, so
+      // the steps inside are k..k_last: back off from an estimate one step too far.
+      // That includes an exit exactly on a step: its block already reaches into
+      // the next brick, and the exact division form skipped it (test
+      // EmptyBrickSkipStopsBeforeAStepOnTheBrickFace).
+      const VoxelKey bk = brick_of(b);
+      double t_exit = std::numeric_limits<double>::infinity();
+      for (int a = 0; a < 3; ++a) {
+        if (u[a] == 0.0) continue;
+        const std::int32_t bk_a = a == 0 ? bk.x : (a == 1 ? bk.y : bk.z);
+        const double face = ((bk_a * 8 + off) + (u[a] > 0.0 ? 8 - (NB - 1) : 0)) * v;
+        const double t = (face - o[a]) * inv_u[a];
+        t_exit = t < t_exit ? t : t_exit;
+      }
+      const double k_est = std::floor((t_exit - start_m) * inv_step);
+      const std::uint32_t k_cap = (n_steps < k_top ? n_steps : k_top) - 1;  // k < n_steps, k < k_top here
+      if (k_est > static_cast<double>(k)) {
+        std::uint32_t k_new = k_est >= static_cast<double>(k_cap) ? k_cap : static_cast<std::uint32_t>(k_est);
+        while (k_new > k && !block_inside(block_base(k_new), bk)) --k_new;
         for (std::uint32_t j = k + 1; j <= k_new && j < profile.size(); ++j) profile[j] = 0;
         k = k_new;  // loop increment moves to the first step outside
       }

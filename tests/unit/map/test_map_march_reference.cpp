@@ -197,6 +197,37 @@ TEST(MarchReference, FastMarchEqualsTableReadEveryStep) {
   EXPECT_GT(cases - blocked - likely, cases / 10);
 }
 
+// An empty-brick skip must stop before a step whose block already reaches into
+// the next brick. Here the ray leaves the box of "blocks inside brick 0" exactly
+// at step 6 (x = 3.75 m = 7.5 voxels: block base 7 spans voxels 7 and 8), and
+// voxel 8 holds a wall: Alg. 2 blocks at step 6 (3.5 m), not at step 7 (4.0 m).
+// The box exit computed exactly lands on step 6 itself, so the skip has to test
+// the step it lands on (random rays almost never hit a face exactly).
+TEST(MarchReference, EmptyBrickSkipStopsBeforeAStepOnTheBrickFace) {
+  MapParams p;
+  p.voxel_size_m = 0.5;
+  p.step_m = 0.5;
+  p.start_offset_m = 0.5;
+  p.neighbourhood = Neighbourhood::k2x2x2;
+  p.count_threshold = 2;
+  Fx fx{p};
+  ASSERT_EQ(fx.status, Status::kOk);
+  const std::vector<Eigen::Vector3d> wall{
+      {4.1, 1.1, 1.1}, {4.2, 1.2, 1.2}, {4.3, 1.6, 1.6}, {4.4, 1.7, 1.7}, {4.2, 1.8, 1.3}};
+  ASSERT_EQ(fx.insert(frame_from_world(wall, Eigen::Vector3d::Zero())).stored_points, wall.size());
+  ASSERT_FALSE(fx.map.grid().brick_occupied(VoxelKey{1, 2, 2}));  // the brick the ray starts in is empty
+  const Eigen::Vector3d o(0.25, 1.25, 1.25), u(1.0, 0.0, 0.0);
+  std::vector<std::uint16_t> want_profile;
+  const MarchResult want = reference_fixed(fx.map, p, o, u, &want_profile);
+  ASSERT_EQ(want.outcome, RayOutcome::kNlos);
+  ASSERT_EQ(want.distance_m, 3.5);
+  const MarchResult got = RayMarcher(fx.map, p).march(o, u);
+  EXPECT_EQ(got.outcome, want.outcome);
+  EXPECT_EQ(got.distance_m, want.distance_m);
+  EXPECT_EQ(got.blocking_count, want.blocking_count);
+  EXPECT_LT((got.blocking_point_m - want.blocking_point_m).norm(), 1e-9);
+}
+
 TEST(MarchReference, PrunedSweepFindsTheSameReflector) {
   // Without a candidate span the sweep prunes rays and plane fits that cannot
   // win; with one it evaluates everything. The winner must be the same.
