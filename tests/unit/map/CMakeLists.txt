@@ -13,3 +13,4 @@ skyray_add_gtest(test_voxel_bits SOURCES test_voxel_bits.cpp LIBS skyray_map LAB
 skyray_add_gtest(test_voxel_grid_marks SOURCES test_voxel_grid_marks.cpp LIBS skyray_map LABELS map)
 skyray_add_gtest(test_recent_key_filter SOURCES test_recent_key_filter.cpp LIBS skyray_map LABELS map)
 skyray_add_gtest(test_map_transient_range SOURCES test_map_transient_range.cpp LIBS skyray_map LABELS map)
+skyray_add_gtest(test_voxel_dda SOURCES test_voxel_dda.cpp LIBS skyray_map LABELS map)

@@ -1,0 +1,74 @@
+// VoxelDda (core/map/voxel_dda.hpp), the exact traversal of the DDA march and
+// of the carving beams, checked against geometry instead of against itself
+// (test_map_march_reference's DDA reference walks the same VoxelDda): every
+// step crosses exactly one voxel face, the nearest one ahead, and the ray's
+// point just past the reported crossing lies in the voxel the traversal entered.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/map/voxel_dda.hpp"
+
+namespace skyray {
+namespace {
+
+TEST(VoxelDda, EachStepCrossesTheNearestFaceIntoTheVoxelTheRayEnters) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pos(-20.0, 20.0), comp(-1.0, 1.0);
+  const double v = 0.5;
+  int axis_changes[3] = {0, 0, 0};
+  for (int ray = 0; ray < 2000; ++ray) {
+    const Eigen::Vector3d o(pos(rng), pos(rng), pos(rng));
+    Eigen::Vector3d u(comp(rng), comp(rng), comp(rng));
+    if (ray % 10 == 0) u.z() = 0.0;  // axis-parallel components: that axis never steps
+    if (u.norm() < 1e-3) continue;
+    u.normalize();
+    VoxelDda dda;
+    dda.init(o, u, 0.3, v);
+    double t_prev = dda.t_m;
+    for (int s = 0; s < 300; ++s) {
+      const VoxelKey before = dda.key;
+      const double nearest = std::fmin(dda.t_max[0], std::fmin(dda.t_max[1], dda.t_max[2]));
+      dda.next();
+      ASSERT_EQ(dda.t_m, nearest) << "ray " << ray << " step " << s;
+      ASSERT_GE(dda.t_m, t_prev);
+      t_prev = dda.t_m;
+      const int dx = dda.key.x - before.x, dy = dda.key.y - before.y, dz = dda.key.z - before.z;
+      ASSERT_EQ(std::abs(dx) + std::abs(dy) + std::abs(dz), 1) << "ray " << ray << " step " << s;
+      axis_changes[dx != 0 ? 0 : (dy != 0 ? 1 : 2)] += 1;
+      if (u.z() == 0.0) {
+        ASSERT_EQ(dz, 0);
+      }
+      // Just past the crossing the ray is inside the new voxel (skip the rare
+      // steps where another face lies within the probe distance: an edge or a corner).
+      const double next_face = std::fmin(dda.t_max[0], std::fmin(dda.t_max[1], dda.t_max[2]));
+      if (next_face - dda.t_m < 2e-6) continue;
+      const Eigen::Vector3d p = o + (dda.t_m + 1e-6) * u;
+      ASSERT_EQ(voxel_index(p.x(), 1.0 / v), dda.key.x) << "ray " << ray << " step " << s;
+      ASSERT_EQ(voxel_index(p.y(), 1.0 / v), dda.key.y) << "ray " << ray << " step " << s;
+      ASSERT_EQ(voxel_index(p.z(), 1.0 / v), dda.key.z) << "ray " << ray << " step " << s;
+    }
+  }
+  // All three axes were stepped along many times (the test covers each branch of the choice).
+  for (int a = 0; a < 3; ++a) EXPECT_GT(axis_changes[a], 10000) << "axis " << a;
+}
+
+TEST(VoxelDda, TiesGoToTheLowestAxis) {
+  // Along the diagonal from a voxel corner all three faces are equally near.
+  VoxelDda dda;
+  const Eigen::Vector3d u = Eigen::Vector3d(1.0, 1.0, 1.0).normalized();
+  dda.init(Eigen::Vector3d(0.25, 0.25, 0.25), u, 0.0, 0.5);
+  ASSERT_EQ(dda.t_max[0], dda.t_max[1]);
+  ASSERT_EQ(dda.t_max[1], dda.t_max[2]);
+  dda.next();
+  EXPECT_EQ(dda.key.x, 1);
+  EXPECT_EQ(dda.key.y, 0);
+  EXPECT_EQ(dda.key.z, 0);
+  dda.next();  // y and z still tie: y first
+  EXPECT_EQ(dda.key.y, 1);
+  EXPECT_EQ(dda.key.z, 0);
+}
+
+}  // namespace
+}  // namespace skyray
