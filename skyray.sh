@@ -148,7 +148,10 @@ demo() {
 
 bench() {
   install_deps
-  configure_build build -DCMAKE_BUILD_TYPE=Release -DSKYRAY_BENCH=ON
+  # -O2: issue 3 states its timing targets "on one core at -O2" (CMake's Release is -O3).
+  local opt="-O2 -DNDEBUG"
+  configure_build build -DCMAKE_BUILD_TYPE=Release -DSKYRAY_BENCH=ON "-DCMAKE_CXX_FLAGS_RELEASE=$opt" \
+    "-DCMAKE_C_FLAGS_RELEASE=$opt"
   mkdir -p build/bench
   # Provenance of the figures (docs/performance.md prints it): commit, date, load.
   local commit dirty load_before b
@@ -161,8 +164,8 @@ bench() {
     SKYRAY_BENCH_SUMMARY="$ROOT/build/bench/summary.json" \
       "$b" --benchmark_out="build/bench/$(basename "$b").json" --benchmark_out_format=json
   done < <(find build/tests/bench -type f -name 'bench_*' -perm -u+x | sort)
-  printf '{"commit": "%s", "dirty": %s, "date": "%s", "cpus": %s, "load_before": "%s", "load_after": "%s"}\n' \
-    "$commit" "$dirty" "$(date -u +%Y-%m-%d)" "$(nproc)" "$load_before" \
+  printf '{"commit": "%s", "dirty": %s, "date": "%s", "cpus": %s, "flags": "%s", "load_before": "%s", "load_after": "%s"}\n' \
+    "$commit" "$dirty" "$(date -u +%Y-%m-%d)" "$(nproc)" "$opt" "$load_before" \
     "$(cut -d' ' -f1 /proc/loadavg 2>/dev/null || echo '?')" > build/bench/run_info.json
 }
 

@@ -12,7 +12,10 @@ def provenance_line(bench_file):
     with open(info_path) as f:
         i = json.load(f)
     dirty = " with uncommitted changes" if i.get("dirty") else ""
+    # Runs before the flags were recorded were CMake Release builds (-O3).
+    flags = i.get("flags", "-O3 -DNDEBUG")
     return (f"Run: `./skyray.sh bench` at {i.get('commit', '?')}{dirty}, {i.get('date', '?')}, "
+            f"built with {flags}, "
             f"{i.get('cpus', '?')} CPUs, load average {i.get('load_before', '?')} before and "
             f"{i.get('load_after', '?')} after. Wall times on a shared VM vary by up to 2x between runs; "
             f"the ratios within one run are the figures to compare.")

@@ -61,9 +61,15 @@ with tempfile.TemporaryDirectory() as d:
         json.dump({"commit": "abc1234", "dirty": True, "date": "2026-12-20", "cpus": 2, "load_before": "0.5",
                    "load_after": "1.9"}, f)
     out = run(map_bench_table.main, p)
+    check("built with -O3 -DNDEBUG" in out, "a run_info.json without flags was a Release (-O3) build: " + out)
+    with open(os.path.join(d, "run_info.json"), "w") as f:
+        json.dump({"commit": "abc1234", "dirty": True, "date": "2026-12-20", "cpus": 2, "flags": "-O2 -DNDEBUG",
+                   "load_before": "0.5", "load_after": "1.9"}, f)
+    out = run(map_bench_table.main, p)
+    check("built with -O2 -DNDEBUG, 2 CPUs" in out, "the recorded flags are printed: " + out)
     check("insert+evict per 65 k stored points <= 0.3 ms: 0.1 (met)" in out, "insert met at 65 k")
     check("LOS per ray <= 0.3 us: 2.7 (not met)" in out, "LOS not met")
-    check("at abc1234 with uncommitted changes, 2026-12-20, 2 CPUs, load average 0.5 before and 1.9 after" in out,
+    check("at abc1234 with uncommitted changes, 2026-12-20, built with -O2 -DNDEBUG, 2 CPUs, load average 0.5 before and 1.9 after" in out,
           "provenance: " + out)
 
     def bm(name, ms, **counters):
