@@ -260,6 +260,9 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
       // That includes an exit exactly on a step: its block already reaches into
       // the next brick, and the exact division form skipped it (test
       // EmptyBrickSkipStopsBeforeAStepOnTheBrickFace).
+      // Written out rather than a ray_box_exit_m variant taking the inverse:
+      // through lo/hi vectors the sweep was 5 % slower (0.200 -> 0.210 ms,
+      // three alternating runs), only the face the ray leaves by is computed here.
       const VoxelKey bk = brick_of(b);
       double t_exit = std::numeric_limits<double>::infinity();
       for (int a = 0; a < 3; ++a) {
