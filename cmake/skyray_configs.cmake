@@ -20,6 +20,7 @@ if(SKYRAY_CONFIG STREQUAL "vlp16-small")
   set(SKYRAY_CFG_LIDAR_LASERS 16)
   set(SKYRAY_CFG_WINDOW_FRAMES 30)          # N_sw: 3 s at 10 Hz
   set(SKYRAY_CFG_POINTS_PER_FRAME 28800)    # every firing of a 10 Hz single-return sweep (16 x 1800)
+  set(SKYRAY_CFG_VOXELS_PER_FRAME 12288)    # voxel records a window frame keeps (14 B each: as much memory as 6 B points)
   set(SKYRAY_CFG_VOXEL_SIZE_M 0.5)          # coarse: the paper's 0.5 m march step
   set(SKYRAY_CFG_GRID_SLOTS 65536)          # 2^16 hash slots (x 0.85 load = 55.7 k voxels)
   set(SKYRAY_CFG_BRICK_SLOTS 4096)          # 2^12 occupied 8^3-voxel bricks (x 0.85 = 3.5 k)
@@ -29,6 +30,7 @@ elseif(SKYRAY_CONFIG STREQUAL "hdl32-full")
   set(SKYRAY_CFG_LIDAR_LASERS 32)
   set(SKYRAY_CFG_WINDOW_FRAMES 200)         # N_sw = 200 (paper)
   set(SKYRAY_CFG_POINTS_PER_FRAME 65536)    # HDL-32E sweep after the range/ego/ground filters
+  set(SKYRAY_CFG_VOXELS_PER_FRAME 16384)    # voxel records a window frame keeps (300 s sims: at most 10.2 k)
   set(SKYRAY_CFG_VOXEL_SIZE_M 0.5)
   set(SKYRAY_CFG_GRID_SLOTS 524288)         # 2^19 hash slots (x 0.85 load = 446 k voxels)
   set(SKYRAY_CFG_BRICK_SLOTS 8192)          # 2^13 (x 0.85 = 6.9 k bricks; 300 s sim peaks: medium 2557, deep 3726)

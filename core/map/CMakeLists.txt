@@ -1,7 +1,7 @@
 # core/map: sliding-window LiDAR map, hash grid, ray march (Alg. 2), reflector search (Alg. 3).
 add_library(skyray_map STATIC
   voxel_grid.cpp
-  point_ring.cpp
+  frame_ring.cpp
   frame_scratch.cpp
   sliding_window_map.cpp
   ray_marcher.cpp

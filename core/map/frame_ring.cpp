@@ -1,19 +1,19 @@
-#include "core/map/point_ring.hpp"
+#include "core/map/frame_ring.hpp"
 
 namespace skyray {
 
-Status PointRing::init(Span<FrameRecord> frames, Span<PackedPoint> points, std::uint32_t points_per_frame) {
-  if (frames.empty() || points_per_frame == 0 || points.size() != frames.size() * points_per_frame) {
+Status FrameRing::init(Span<FrameRecord> frames, Span<FrameVoxel> voxels, std::uint32_t voxels_per_frame) {
+  if (frames.empty() || voxels_per_frame == 0 || voxels.size() != frames.size() * voxels_per_frame) {
     return Status::kInvalidArgument;
   }
   frames_ = frames;
-  points_ = points;
-  points_per_frame_ = points_per_frame;
+  voxels_ = voxels;
+  voxels_per_frame_ = voxels_per_frame;
   clear();
   return Status::kOk;
 }
 
-void PointRing::clear() {
+void FrameRing::clear() {
   for (FrameRecord& f : frames_) f = FrameRecord{};
   head_ = 0;
   size_ = 0;

@@ -14,10 +14,7 @@ Status FrameScratch::init(Span<std::uint32_t> index, Span<ScratchEntry> entries)
 }
 
 void FrameScratch::reset() {
-  for (std::uint32_t i = 0; i < n_used_; ++i) {
-    const std::uint32_t s = entries_[i].slot;
-    if (s != kNoScratchSlot) index_[s] = 0;
-  }
+  for (std::uint32_t i = 0; i < n_used_; ++i) index_[entries_[i].slot] = 0;
   n_used_ = 0;
 }
 
@@ -27,7 +24,6 @@ ScratchEntry* FrameScratch::new_entry(std::uint64_t key, std::uint32_t slot) {
   e.key = key;
   e.count = 0;
   e.slot = slot;
-  e.start = 0;
   e.sum_cm[0] = e.sum_cm[1] = e.sum_cm[2] = 0;
   e.flags = 0;
   return &e;
@@ -54,14 +50,6 @@ ScratchEntry* FrameScratch::slot_for(std::uint64_t key, bool* created) {
 ScratchEntry* FrameScratch::add(std::uint64_t key, const std::int32_t off_cm[3]) {
   bool created = false;
   ScratchEntry* e = slot_for(key, &created);
-  if (e == nullptr) return nullptr;
-  accumulate(e, off_cm);
-  return e;
-}
-
-ScratchEntry* FrameScratch::append_run(std::uint64_t key, const std::int32_t off_cm[3]) {
-  ScratchEntry* e = n_used_ > 0 && entries_[n_used_ - 1].key == key ? &entries_[n_used_ - 1]
-                                                                      : new_entry(key, kNoScratchSlot);
   if (e == nullptr) return nullptr;
   accumulate(e, off_cm);
   return e;

@@ -8,10 +8,6 @@
 // former table of 40-byte entries was 5 MB and missed cache on nearly every
 // point (session-4 perf: a quarter of the insert time). Reset clears only the
 // index slots that were used, O(distinct keys).
-//
-// Entries can also be appended without the index (append_run()): evict and
-// the transient-return pass walk a stored frame whose points are already
-// grouped by voxel (SlidingWindowMap stores them so) and need no hashing.
 #pragma once
 #include <cstdint>
 
@@ -31,13 +27,10 @@ enum ScratchFlag : std::uint32_t {
 struct ScratchEntry {
   std::uint64_t key = kEmptyVoxelWord;
   std::uint32_t count = 0;
-  std::uint32_t slot = 0;       ///< index-table slot, kNoScratchSlot for appended runs
-  std::uint32_t start = 0;      ///< first point of the voxel in a grouped frame (caller's use)
+  std::uint32_t slot = 0;       ///< index-table slot
   std::int32_t sum_cm[3] = {0, 0, 0};
   std::uint32_t flags = 0;      ///< ScratchFlag bits
-  std::uint32_t pad = 0;
 };
-constexpr std::uint32_t kNoScratchSlot = 0xFFFFFFFFu;
 
 class FrameScratch {
  public:
@@ -46,16 +39,11 @@ class FrameScratch {
   void reset();
   /// Adds one point; returns the entry or nullptr when the key budget is exhausted.
   ScratchEntry* add(std::uint64_t key, const std::int32_t off_cm[3]);
-  /// Adds one point to the last entry when it has the same key, else to a new
-  /// entry that find() does not see (for input already grouped by key).
-  ScratchEntry* append_run(std::uint64_t key, const std::int32_t off_cm[3]);
   /// True if the key was already present (downsampling use: insert-if-absent).
   bool test_and_set(std::uint64_t key);
   ScratchEntry* find(std::uint64_t key);
   std::uint32_t size() const { return n_used_; }
   ScratchEntry& entry(std::uint32_t i) { return entries_[i]; }
-  /// Index of an entry returned by add()/append_run().
-  std::uint32_t index_of(const ScratchEntry* e) const { return static_cast<std::uint32_t>(e - entries_.data()); }
 
  private:
   ScratchEntry* slot_for(std::uint64_t key, bool* created);

@@ -20,8 +20,10 @@ struct LidarFrameInput {
   Eigen::Vector3d t_map_lidar_m = Eigen::Vector3d::Zero();          ///< L origin in the map frame [m]
 };
 
-/// Points are stored once, in the map frame, as centimetre offsets from their
-/// frame's sensor origin: 6 bytes instead of 12, exact (integer) on evict.
+/// A point in the map frame as centimetre offsets from its frame's sensor
+/// origin: the insert derives its voxel and in-voxel offsets from these
+/// integers (so they do not depend on float rounding of the pose), and
+/// SlidingWindowMap::filter_points() hands them to peers.
 struct PackedPoint {
   std::int16_t x_cm = 0, y_cm = 0, z_cm = 0;
 };

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "core/map/voxel_dda.hpp"
 
@@ -32,7 +31,7 @@ inline void locate_axis(double c_m, double inv_voxel, double v_m, std::int32_t* 
   *off_cm = fast_round((c_m - *k * v_m) * 100.0);
 }
 
-/// Voxel and offsets of a stored point (origin + 0.01 * cm, as unpack() computes it).
+/// Voxel and offsets of a packed point (origin + 0.01 * cm, as unpack() computes it).
 inline void locate_stored(const Eigen::Vector3d& origin_m, const PackedPoint& pp, double inv_voxel, double v_m,
                           VoxelKey* k, std::int32_t off_cm[3]) {
   locate_axis(origin_m.x() + 0.01 * pp.x_cm, inv_voxel, v_m, &k->x, &off_cm[0]);
@@ -74,6 +73,35 @@ inline bool below_top_beam(double ux, double uy, double uz, double tan_max) {
   return uz < tan_max * std::sqrt(rh2);
 }
 
+/// The insert's per-point filters, in the LiDAR frame (each drop has its own counter).
+enum class PointVerdict : std::uint8_t { kKeep, kNonfinite, kOutOfRange, kEgo, kGround };
+
+struct PointFilter {
+  const MapParams* p;
+  double min_r2, max_r2, ground_z;
+  explicit PointFilter(const MapParams& prm)
+      : p(&prm),
+        min_r2(prm.min_range_m * prm.min_range_m),
+        max_r2(prm.max_range_m * prm.max_range_m),
+        ground_z(-prm.lidar_height_m + prm.ground_band_m) {}
+  PointVerdict operator()(double x, double y, double z) const {
+    if (!finite3(x, y, z)) return PointVerdict::kNonfinite;
+    const double r2 = x * x + y * y + z * z;
+    if (r2 < min_r2 || r2 > max_r2) return PointVerdict::kOutOfRange;
+    if (x >= p->ego_min_x_m && x <= p->ego_max_x_m && y >= p->ego_min_y_m && y <= p->ego_max_y_m &&
+        z >= p->ego_min_z_m && z <= p->ego_max_z_m)
+      return PointVerdict::kEgo;
+    if (z < ground_z) return PointVerdict::kGround;
+    return PointVerdict::kKeep;
+  }
+};
+
+/// A kept point rotated into the map frame and packed as cm offsets from the sensor.
+inline PackedPoint pack_point(const Eigen::Matrix3d& r, double x, double y, double z) {
+  const Eigen::Vector3d rel = r * Eigen::Vector3d(x, y, z);
+  return PackedPoint{to_cm16(rel.x()), to_cm16(rel.y()), to_cm16(rel.z())};
+}
+
 }  // namespace
 
 const char* map_params_problem(const MapParams& p) {
@@ -97,20 +125,19 @@ const char* map_params_problem(const MapParams& p) {
 
 Status SlidingWindowMap::init(const MapParams& params, const MapStorageView& s) {
   if (map_params_problem(params) != nullptr) return Status::kInvalidArgument;
-  if (s.group_index.size() < 2 * std::size_t{s.points_per_frame} || s.group_entries.size() != s.points_per_frame ||
-      s.point_scratch.size() != s.points_per_frame || s.point_entry.size() != s.points_per_frame) {
+  if (s.points_per_frame == 0 || s.group_index.size() < 2 * std::size_t{s.points_per_frame} ||
+      s.group_entries.size() != s.points_per_frame) {
     return Status::kInvalidArgument;
   }
   params_ = params;
   inv_voxel_ = 1.0 / params.voxel_size_m;
   Status st = grid_.init(s.slots, s.bricks, s.brick_slots, params.max_probe, params.max_load);
   if (st != Status::kOk) return st;
-  st = ring_.init(s.frames, s.points, s.points_per_frame);
+  st = ring_.init(s.frames, s.voxels, s.voxels_per_frame);
   if (st != Status::kOk) return st;
   st = group_.init(s.group_index, s.group_entries);
   if (st != Status::kOk) return st;
-  point_scratch_ = s.point_scratch;
-  point_entry_ = s.point_entry;
+  points_per_frame_ = s.points_per_frame;
   has_downsample_ = false;
   if (params.downsample_m > 0.0) {
     if (s.downsample_entries.size() != s.points_per_frame) return Status::kInvalidArgument;
@@ -132,30 +159,28 @@ VoxelKey SlidingWindowMap::key_of(const Eigen::Vector3d& p) const {
   return VoxelKey{voxel_index(p.x(), inv_voxel_), voxel_index(p.y(), inv_voxel_), voxel_index(p.z(), inv_voxel_)};
 }
 
-void SlidingWindowMap::group_frame(const FrameRecord& f, Span<const PackedPoint> pts, std::int64_t reach2_cm2) {
-  group_.reset();
-  const double v = params_.voxel_size_m;
-  const bool limited = reach2_cm2 != std::numeric_limits<std::int64_t>::max();
-  for (const PackedPoint& pp : pts) {
-    // Stored as cm offsets from the sensor: the range test is integer arithmetic.
-    if (limited && std::int64_t{pp.x_cm} * pp.x_cm + std::int64_t{pp.y_cm} * pp.y_cm +
-                           std::int64_t{pp.z_cm} * pp.z_cm > reach2_cm2)
-      continue;
-    VoxelKey k;
-    std::int32_t off[3];
-    locate_stored(f.origin_m, pp, inv_voxel_, v, &k, off);
-    group_.append_run(pack_voxel_key(k), off);  // cannot fail: <= points_per_frame runs
+std::uint32_t SlidingWindowMap::filter_points(const LidarFrameInput& in, Span<PackedPoint> out) const {
+  Eigen::Matrix3d r;
+  if (!usable_rotation(in.q_map_lidar, params_.quat_norm_tolerance, &r)) return 0;
+  const PointFilter keep(params_);
+  std::uint32_t n = 0;
+  for (const LidarPoint& lp : in.points) {
+    if (n >= out.size()) break;
+    const double x = lp.x_m, y = lp.y_m, z = lp.z_m;
+    if (keep(x, y, z) == PointVerdict::kKeep) out[n++] = pack_point(r, x, y, z);
   }
+  return n;
 }
 
 bool SlidingWindowMap::evict_oldest() {
   if (ring_.size() == 0) return false;
   const FrameRecord& f = ring_.frame(0);
-  group_frame(f, ring_.frame_points(0));
-  for (std::uint32_t i = 0; i < group_.size(); ++i) {
-    if (i + kPrefetchAhead < group_.size()) grid_.prefetch(unpack_voxel_key(group_.entry(i + kPrefetchAhead).key));
-    const ScratchEntry& e = group_.entry(i);
-    if (grid_.remove(unpack_voxel_key(e.key), e.count, e.sum_cm) != Status::kOk) ++stats_.inconsistencies;
+  const Span<const FrameVoxel> vox = ring_.frame_voxels(0);
+  for (std::uint32_t i = 0; i < vox.size(); ++i) {
+    if (i + kPrefetchAhead < vox.size()) grid_.prefetch(FrameRing::key_of(f, vox[i + kPrefetchAhead]));
+    const FrameVoxel& v = vox[i];
+    const std::int32_t sum[3] = {v.sum_cm[0], v.sum_cm[1], v.sum_cm[2]};
+    if (grid_.remove(FrameRing::key_of(f, v), v.count, sum) != Status::kOk) ++stats_.inconsistencies;
   }
   ring_.pop_front();
   return true;
@@ -191,13 +216,12 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
   rep.seq = seq;
   FrameRecord& rec = ring_.next_record();
   rec.origin_m = t;
+  rec.origin_key = key_of(t);
   rec.seq = seq;
   rec.point_count = 0;
-  PackedPoint* out = ring_.next_points();
-  const std::uint32_t cap = ring_.points_per_frame();
-  const double min_r2 = params_.min_range_m * params_.min_range_m;
-  const double max_r2 = params_.max_range_m * params_.max_range_m;
-  const double ground_z = -params_.lidar_height_m + params_.ground_band_m;
+  rec.voxel_count = 0;
+  const std::uint32_t cap = points_per_frame_;
+  const PointFilter keep(params_);
   const double ds_inv = params_.downsample_m > 0.0 ? 1.0 / params_.downsample_m : 0.0;
   group_.reset();
   if (has_downsample_) downsample_.reset();
@@ -207,54 +231,52 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
   const double fov_tan_max = fov_mark ? max_beam_tan(in) : -1e300;
   const Eigen::Vector3d raise_s = r.transpose().col(2) * (params_.fov_top_margin_voxels * params_.voxel_size_m);
 
-  // Pass 1: filter, rotate, pack into the scratch frame and group by voxel.
+  // Pass 1: filter, rotate, pack and group by voxel.
   std::uint32_t n_kept = 0;
   for (const LidarPoint& lp : in.points) {
     const double x = lp.x_m, y = lp.y_m, z = lp.z_m;
-    if (!finite3(x, y, z)) { ++rep.nonfinite; continue; }
-    const double r2 = x * x + y * y + z * z;
-    if (r2 < min_r2 || r2 > max_r2) { ++rep.out_of_range; continue; }
-    if (x >= params_.ego_min_x_m && x <= params_.ego_max_x_m && y >= params_.ego_min_y_m &&
-        y <= params_.ego_max_y_m && z >= params_.ego_min_z_m && z <= params_.ego_max_z_m) {
-      ++rep.ego;
-      continue;
+    switch (keep(x, y, z)) {
+      case PointVerdict::kKeep: break;
+      case PointVerdict::kNonfinite: ++rep.nonfinite; continue;
+      case PointVerdict::kOutOfRange: ++rep.out_of_range; continue;
+      case PointVerdict::kEgo: ++rep.ego; continue;
+      case PointVerdict::kGround: ++rep.ground; continue;
     }
-    if (z < ground_z) { ++rep.ground; continue; }
-    const Eigen::Vector3d rel = r * Eigen::Vector3d(x, y, z);
-    const PackedPoint pp{to_cm16(rel.x()), to_cm16(rel.y()), to_cm16(rel.z())};
+    const PackedPoint pp = pack_point(r, x, y, z);
     if (has_downsample_) {
-      const Eigen::Vector3d p = unpack(rec, pp);  // the exact value evict will see
+      const Eigen::Vector3d p = unpack(rec, pp);
       const VoxelKey dk{voxel_index(p.x(), ds_inv), voxel_index(p.y(), ds_inv), voxel_index(p.z(), ds_inv)};
       if (downsample_.test_and_set(pack_voxel_key(dk))) { ++rep.downsampled; continue; }
     }
     if (n_kept >= cap) { ++rep.truncated; continue; }
     VoxelKey k;
     std::int32_t off[3];
-    locate_stored(rec.origin_m, pp, inv_voxel_, params_.voxel_size_m, &k, off);  // exactly what evict will compute
+    // The point as the map frame sees it (origin + cm offsets), its voxel and in-voxel offsets.
+    locate_stored(rec.origin_m, pp, inv_voxel_, params_.voxel_size_m, &k, off);
     ScratchEntry* ge = group_.add(pack_voxel_key(k), off);
     if (ge == nullptr) { ++rep.truncated; continue; }  // unreachable: <= cap distinct keys
     if (fov_mark) {
       ge->flags |= below_top_beam(x + raise_s.x(), y + raise_s.y(), z + raise_s.z(), fov_tan_max) ? kScratchFovInside
                                                                                                 : kScratchFovEdge;
     }
-    point_entry_[n_kept] = group_.index_of(ge);
-    point_scratch_[n_kept++] = pp;
+    ++n_kept;
   }
-  // Pass 2: store the points grouped by voxel (a counting sort by entry), so
-  // evict and the transient pass find each voxel as one run.
-  std::uint32_t start = 0;
-  for (std::uint32_t i = 0; i < group_.size(); ++i) {
-    group_.entry(i).start = start;
-    start += group_.entry(i).count;
-  }
-  for (std::uint32_t i = 0; i < n_kept; ++i) out[group_.entry(point_entry_[i]).start++] = point_scratch_[i];
-  rec.point_count = n_kept;
 
-  // One grid update per voxel of the frame.
+  // One grid update per voxel of the frame, and its record in the frame's slot.
+  FrameVoxel* out = ring_.next_voxels();
+  const std::uint32_t vcap = ring_.voxels_per_frame();
+  std::uint32_t n_vox = 0;
+  std::uint32_t n_points = 0;
   for (std::uint32_t i = 0; i < group_.size(); ++i) {
     if (i + kPrefetchAhead < group_.size()) grid_.prefetch(unpack_voxel_key(group_.entry(i + kPrefetchAhead).key));
     ScratchEntry& e = group_.entry(i);
     const VoxelKey k = unpack_voxel_key(e.key);
+    // A voxel the slot cannot hold is not added: evict must find every point it removes.
+    const std::uint32_t n_rec = frame_voxel_records(e.count, e.sum_cm);
+    if (n_rec == 0 || n_rec > vcap - n_vox) {
+      rep.truncated += e.count;
+      continue;
+    }
     // Observed above only if this frame saw no point right above it either
     // (else the column goes on, and that voxel may later be retired as a
     // transient return when the field of view's edge has moved past it). The
@@ -266,22 +288,23 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
       above_free = group_.find(pack_voxel_key(up)) == nullptr;
     }
     if (grid_.add(k, e.count, e.sum_cm, seq, above_free) != Status::kOk) {
+      // Full policy: points the grid could not take are not kept either, so
+      // evict never removes what was never added.
       e.flags |= kScratchRefused;
       rep.refused_by_grid += e.count;
+      continue;
     }
+    // |k - origin_key| <= max_range / voxel + 1 <= 6001 (init's limits): fits int16.
+    const std::int16_t dk[3] = {static_cast<std::int16_t>(k.x - rec.origin_key.x),
+                                static_cast<std::int16_t>(k.y - rec.origin_key.y),
+                                static_cast<std::int16_t>(k.z - rec.origin_key.z)};
+    frame_voxel_split(dk, e.count, e.sum_cm, n_rec, out + n_vox);
+    n_vox += n_rec;
+    n_points += e.count;
   }
-  if (rep.refused_by_grid > 0) {
-    // Full policy: points the grid could not take are not kept either, so
-    // evict never removes what was never added.
-    // Each entry's run ends at its start (pass 2 advanced it); runs stay in order.
-    std::uint32_t w = 0;
-    for (std::uint32_t i = 0; i < group_.size(); ++i) {
-      const ScratchEntry& e = group_.entry(i);
-      if ((e.flags & kScratchRefused) != 0) continue;
-      for (std::uint32_t j = e.start - e.count; j < e.start; ++j) out[w++] = out[j];
-    }
-    rec.point_count = w;
-  }
+  rec.point_count = n_points;
+  rec.voxel_count = n_vox;
+  rep.stored_voxels = n_vox;
   rep.stored_points = rec.point_count;
   ring_.push_back();
   ++stats_.frames_inserted;
@@ -306,21 +329,12 @@ void SlidingWindowMap::retire_transient_returns(std::uint32_t seq, InsertReport*
   const std::uint32_t idx = ring_.size() - 1 - delay;
   const FrameRecord& f = ring_.frame(idx);
   if (f.seq + delay != seq) return;  // a gap (reset) in between: nothing to compare
-  // Only the frame's voxel keys matter here, and only of voxels whose centre is
-  // within transient_max_range_m. Such a voxel holds no point farther from the
-  // sensor than that plus half its diagonal, so farther points skip the voxel
-  // arithmetic. The points of a voxel are stored together, so the kept ones
-  // still form runs.
-  // fabs: the centre test below squares the range, so a negative one acts as its magnitude.
-  const double reach_cm = 100.0 * (std::fabs(params_.transient_max_range_m) + 0.8661 * params_.voxel_size_m) + 1.0;
-  // Beyond int16 offsets (or NaN): no point is far enough to skip.
-  const std::int64_t reach2_cm2 = reach_cm < 60000.0 ? static_cast<std::int64_t>(reach_cm * reach_cm) + 1
-                                                     : std::numeric_limits<std::int64_t>::max();
-  group_frame(f, ring_.frame_points(idx), reach2_cm2);
+  // Only the frame's voxel keys matter here (its records), and only of voxels
+  // whose centre is within transient_max_range_m of that frame's sensor.
   const double half = 0.5 * params_.voxel_size_m;
   const double max_r2 = params_.transient_max_range_m * params_.transient_max_range_m;
-  for (std::uint32_t i = 0; i < group_.size(); ++i) {
-    const VoxelKey k = unpack_voxel_key(group_.entry(i).key);
+  for (const FrameVoxel& v : ring_.frame_voxels(idx)) {
+    const VoxelKey k = FrameRing::key_of(f, v);
     const Eigen::Vector3d c(k.x * params_.voxel_size_m + half, k.y * params_.voxel_size_m + half,
                             k.z * params_.voxel_size_m + half);
     if ((c - f.origin_m).squaredNorm() > max_r2) continue;

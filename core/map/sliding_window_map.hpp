@@ -7,10 +7,11 @@
 // Insert pipeline per point (all tests in the LiDAR frame, before the pose):
 //   non-finite -> dropped; range outside [min_range, max_range] -> dropped;
 //   inside the ego-vehicle box -> dropped; ground (below road plane + band) ->
-//   dropped; optional per-frame voxel downsample; then stored (truncated at the
-//   slot capacity) and counted into the grid. Every drop has its own counter.
-//   A frame's points are stored grouped by voxel (voxels in first-seen order),
-//   so evicting it walks runs instead of hashing every point again.
+//   dropped; optional per-frame voxel downsample; then grouped by voxel
+//   (truncated at points_per_frame) and counted into the grid. Every drop has
+//   its own counter. The window keeps each frame as its voxels (FrameRing:
+//   key, count, offset sums), in first-seen order, so evicting it subtracts
+//   the records instead of re-voxelising the points.
 //
 // Ground removal: a height band relative to the vehicle's road plane, which is
 // the LiDAR's x-y plane lowered by lidar_height_m. It assumes the LiDAR is
@@ -20,14 +21,13 @@
 // docs/map.md).
 #pragma once
 #include <cstdint>
-#include <limits>
 
 #include "core/common/span.hpp"
 #include "core/common/status.hpp"
 #include "core/map/frame_scratch.hpp"
 #include "core/map/lidar_frame.hpp"
 #include "core/map/map_params.hpp"
-#include "core/map/point_ring.hpp"
+#include "core/map/frame_ring.hpp"
 #include "core/map/recent_key_filter.hpp"
 #include "core/map/voxel_grid.hpp"
 
@@ -36,15 +36,14 @@ namespace skyray {
 /// Caller-owned memory of a map (see StaticMapStorage for a fixed-size owner).
 struct MapStorageView {
   Span<FrameRecord> frames;            ///< N_sw records
-  Span<PackedPoint> points;            ///< N_sw * points_per_frame
-  std::uint32_t points_per_frame = 0;
+  Span<FrameVoxel> voxels;             ///< N_sw * voxels_per_frame
+  std::uint32_t voxels_per_frame = 0;  ///< voxel records a frame slot holds
+  std::uint32_t points_per_frame = 0;  ///< points of one frame the insert takes (the grouping table's size)
   Span<VoxelSlot> slots;               ///< power of two
   Span<std::uint32_t> bricks;          ///< kBrickCells
   Span<BrickSlot> brick_slots;         ///< power of two (occupied bricks, ~ voxels / 20 in streets)
   Span<std::uint32_t> group_index;     ///< power of two >= 2 * points_per_frame
   Span<ScratchEntry> group_entries;    ///< points_per_frame
-  Span<PackedPoint> point_scratch;     ///< points_per_frame: a frame's points before grouping by voxel
-  Span<std::uint32_t> point_entry;     ///< points_per_frame: each point's group entry
   Span<std::uint32_t> downsample_index;   ///< like group_index; may be empty when downsample_m = 0
   Span<ScratchEntry> downsample_entries;  ///< like group_entries; may be empty when downsample_m = 0
 };
@@ -53,13 +52,14 @@ struct InsertReport {
   Status status = Status::kOk;   ///< kOk; kCapacityExceeded = inserted but truncated/refused; else rejected
   std::uint32_t seq = 0;         ///< sequence number given to the frame (0 if rejected)
   std::uint32_t input_points = 0;
-  std::uint32_t stored_points = 0;
+  std::uint32_t stored_points = 0;  ///< points the grid took from this frame
+  std::uint32_t stored_voxels = 0;  ///< voxel records the frame's slot holds
   std::uint32_t nonfinite = 0;
   std::uint32_t out_of_range = 0;
   std::uint32_t ego = 0;
   std::uint32_t ground = 0;
   std::uint32_t downsampled = 0;
-  std::uint32_t truncated = 0;        ///< did not fit the frame slot
+  std::uint32_t truncated = 0;        ///< did not fit the frame slot (points_per_frame, or their voxel beyond voxels_per_frame)
   std::uint32_t refused_by_grid = 0;  ///< grid full policy
   std::uint32_t evicted_frames = 0;
   bool window_reset = false;          ///< pose jumped > max_pose_jump_m: window cleared first
@@ -95,22 +95,24 @@ class SlidingWindowMap {
   /// (insert_frame calls it; public so a caller can carve a subset of frames).
   void carve_frame(const LidarFrameInput& frame, std::uint32_t seq, InsertReport* report);
 
+  /// The points insert_frame() would keep of this frame after its point
+  /// filters (finite, range, ego box, ground), packed as it packs them, in
+  /// input order; no downsampling, no truncation beyond out.size(), no grid.
+  /// For peers that index the same window differently (the kd-tree
+  /// benchmarks) and for tests. Returns the number written; 0 for an unusable pose.
+  std::uint32_t filter_points(const LidarFrameInput& frame, Span<PackedPoint> out) const;
+
   const VoxelGrid& grid() const { return grid_; }
-  const PointRing& ring() const { return ring_; }
+  const FrameRing& ring() const { return ring_; }
   const MapParams& params() const { return params_; }
   const MapStats& stats() const { return stats_; }
   double voxel_size_m() const { return params_.voxel_size_m; }
-  /// Map-frame position of a stored point of frame record f.
+  /// Map-frame position of a packed point of frame record f.
   static Eigen::Vector3d unpack(const FrameRecord& f, const PackedPoint& p) {
     return f.origin_m + 0.01 * Eigen::Vector3d(p.x_cm, p.y_cm, p.z_cm);
   }
 
  private:
-  /// The voxels of one stored frame (its points are stored grouped by voxel)
-  /// into group_, as runs: no hashing. Points farther from the frame's sensor
-  /// than sqrt(reach2_cm2) cm are left out (the default keeps all).
-  void group_frame(const FrameRecord& f, Span<const PackedPoint> pts,
-                   std::int64_t reach2_cm2 = std::numeric_limits<std::int64_t>::max());
   VoxelKey key_of(const Eigen::Vector3d& p_m) const;
   void retire_transient_returns(std::uint32_t seq, InsertReport* report);
   void carve_ego_box(const Eigen::Matrix3d& r_map_lidar, const Eigen::Vector3d& t_m, std::uint32_t seq);
@@ -120,11 +122,10 @@ class SlidingWindowMap {
   MapParams params_;
   double inv_voxel_ = 2.0;
   VoxelGrid grid_;
-  PointRing ring_;
+  FrameRing ring_;
   FrameScratch group_;
   FrameScratch downsample_;
-  Span<PackedPoint> point_scratch_;
-  Span<std::uint32_t> point_entry_;
+  std::uint32_t points_per_frame_ = 0;
   /// Column tops the current carve_frame() call has marked observed (b): a repeated
   /// mark by the same frame changes nothing, so it skips the table probe.
   RecentKeyFilter<9> marked_tops_;

@@ -12,37 +12,33 @@ MapArena::MapArena(const MapCapacity& c) : cap_(c) {
   cap_.grid_slots = pow2(c.grid_slots);
   cap_.brick_slots = pow2(c.brick_slots);
   frames_.resize(cap_.frames);
-  points_.resize(std::size_t{cap_.frames} * cap_.points_per_frame);
+  voxels_.resize(std::size_t{cap_.frames} * cap_.voxels_per_frame);
   slots_.resize(cap_.grid_slots);
   bricks_.resize(kBrickCells);
   brick_slots_.resize(cap_.brick_slots);
   group_index_.resize(pow2(2 * cap_.points_per_frame));
   group_entries_.resize(cap_.points_per_frame);
-  point_scratch_.resize(cap_.points_per_frame);
-  point_entry_.resize(cap_.points_per_frame);
 }
 
 MapStorageView MapArena::view() {
   MapStorageView v;
   v.frames = Span<FrameRecord>(frames_.data(), frames_.size());
-  v.points = Span<PackedPoint>(points_.data(), points_.size());
+  v.voxels = Span<FrameVoxel>(voxels_.data(), voxels_.size());
+  v.voxels_per_frame = cap_.voxels_per_frame;
   v.points_per_frame = cap_.points_per_frame;
   v.slots = Span<VoxelSlot>(slots_.data(), slots_.size());
   v.bricks = Span<std::uint32_t>(bricks_.data(), bricks_.size());
   v.brick_slots = Span<BrickSlot>(brick_slots_.data(), brick_slots_.size());
   v.group_index = Span<std::uint32_t>(group_index_.data(), group_index_.size());
   v.group_entries = Span<ScratchEntry>(group_entries_.data(), group_entries_.size());
-  v.point_scratch = Span<PackedPoint>(point_scratch_.data(), point_scratch_.size());
-  v.point_entry = Span<std::uint32_t>(point_entry_.data(), point_entry_.size());
   return v;
 }
 
 std::size_t MapArena::bytes() const {
-  return frames_.size() * sizeof(FrameRecord) + points_.size() * sizeof(PackedPoint) +
+  return frames_.size() * sizeof(FrameRecord) + voxels_.size() * sizeof(FrameVoxel) +
          slots_.size() * sizeof(VoxelSlot) + bricks_.size() * sizeof(std::uint32_t) +
          brick_slots_.size() * sizeof(BrickSlot) + group_index_.size() * sizeof(std::uint32_t) +
-         group_entries_.size() * sizeof(ScratchEntry) + point_scratch_.size() * sizeof(PackedPoint) +
-         point_entry_.size() * sizeof(std::uint32_t);
+         group_entries_.size() * sizeof(ScratchEntry);
 }
 
 }  // namespace skyray::ports

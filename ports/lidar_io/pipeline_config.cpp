@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "core/gnss/sat_id.hpp"
+#include "core/map/map_storage.hpp"
 #include <sstream>
 
 namespace skyray::ports {
@@ -124,18 +125,23 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
         if (!ok) return false;
       }
     } else if (key == "capacity" && v.IsMap()) {
+      bool voxels_given = false;
       for (const auto& ck : v) {
         const std::string k = ck.first.as<std::string>();
         const YAML::Node& x = ck.second;
         bool ok = true;
         if (k == "frames") ok = get(x, name, k, &cap->frames, err);
         else if (k == "points_per_frame") ok = get(x, name, k, &cap->points_per_frame, err);
+        else if (k == "voxels_per_frame") ok = voxels_given = get(x, name, k, &cap->voxels_per_frame, err);
         else if (k == "grid_slots") ok = get(x, name, k, &cap->grid_slots, err);
         else if (k == "brick_slots") ok = get(x, name, k, &cap->brick_slots, err);
         else return fail(err, name, x.Mark().line + 1, "capacity." + k, "unknown key");
         if (!ok) return false;
       }
-      if (cap->frames == 0 || cap->points_per_frame == 0) return fail(err, name, line, key, "capacities must be > 0");
+      // A frame size without its voxel slot: the slot the storage would give that size by default.
+      if (!voxels_given && v["points_per_frame"]) cap->voxels_per_frame = default_voxels_per_frame(cap->points_per_frame);
+      if (cap->frames == 0 || cap->points_per_frame == 0 || cap->voxels_per_frame == 0)
+        return fail(err, name, line, key, "capacities must be > 0");
     } else {
       return fail(err, name, line, key, "unknown key");
     }

@@ -5,7 +5,7 @@
 //         carve_max_range_m, carve_beams_per_frame, max_distance_m, count_threshold, azimuth_res_deg,
 //         carving, unobserved_outcome, reflector_rule: closest|specular,
 //         require_facing, delay_model: general|paper_eq6}
-//   capacity: {frames, points_per_frame, grid_slots, brick_slots}
+//   capacity: {frames, points_per_frame, voxels_per_frame, grid_slots, brick_slots}
 #pragma once
 #include <string>
 

@@ -202,18 +202,32 @@ struct World {
     for (std::uint32_t i = 0; i < map.ring().size(); ++i) n += map.ring().frame(i).point_count;
     return n;
   }
-  /// Window points in the map frame, as floats (what a kd-tree indexes).
+  /// Appends window frame i's points in the map frame, as floats (what a
+  /// kd-tree indexes). The window keeps voxels, not points: the frame's input
+  /// goes through the insert's own filters again (SlidingWindowMap::filter_points),
+  /// and must give the point count the map took from it.
+  void append_frame_points(std::uint32_t i, Cloud* c) const {
+    const int idx = next_frame - static_cast<int>(map.ring().size()) + static_cast<int>(i);
+    const ScanFrame& f = frames[static_cast<std::size_t>(idx % static_cast<int>(frames.size()))];
+    packed.resize(kPointsPerFrame);
+    const std::uint32_t n = map.filter_points(f.input(), Span<PackedPoint>(packed.data(), packed.size()));
+    const FrameRecord& rec = map.ring().frame(i);
+    if (n != rec.point_count) {
+      std::fprintf(stderr, "bench_map: frame %d: %u filtered points, the map took %u (refused?)\n", idx, n,
+                   rec.point_count);
+      std::abort();
+    }
+    for (std::uint32_t j = 0; j < n; ++j) {
+      const Eigen::Vector3d p = SlidingWindowMap::unpack(rec, packed[j]);
+      c->pts.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
+    }
+  }
   void fill_cloud(Cloud* c) const {
     c->pts.clear();
     c->pts.reserve(window_points());
-    for (std::uint32_t i = 0; i < map.ring().size(); ++i) {
-      const FrameRecord& rec = map.ring().frame(i);
-      for (const PackedPoint& pp : map.ring().frame_points(i)) {
-        const Eigen::Vector3d p = SlidingWindowMap::unpack(rec, pp);
-        c->pts.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
-      }
-    }
+    for (std::uint32_t i = 0; i < map.ring().size(); ++i) append_frame_points(i, c);
   }
+  mutable std::vector<PackedPoint> packed;
 };
 
 World& world() {
@@ -444,12 +458,8 @@ struct Dynamic {
   std::vector<std::pair<std::size_t, std::size_t>> frame_ranges;  // [begin, end) per window frame
   std::size_t live = 0;
   void add_frame(const World& w, std::uint32_t ring_index) {
-    const FrameRecord& rec = w.map.ring().frame(ring_index);
     const std::size_t b = cloud.pts.size();
-    for (const PackedPoint& pp : w.map.ring().frame_points(ring_index)) {
-      const Eigen::Vector3d p = SlidingWindowMap::unpack(rec, pp);
-      cloud.pts.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
-    }
+    w.append_frame_points(ring_index, &cloud);
     if (cloud.pts.size() > b) tree->addPoints(static_cast<unsigned>(b), static_cast<unsigned>(cloud.pts.size() - 1));
     frame_ranges.emplace_back(b, cloud.pts.size());
     live += cloud.pts.size() - b;

@@ -7,8 +7,9 @@
 //
 // Input: byte 0 picks the parameters (paper mode, DDA, 3x3x3 stencil, voxel
 // size); then a sequence of operations, each an opcode byte and its operands.
-// The storage is tiny (4 frames of 96 points, 256 grid slots, 64 bricks) so
-// truncation, the grid's full policy and window resets are reached quickly.
+// The storage is tiny (4 frames of 96 points and 48 voxel records, 256 grid
+// slots, 64 bricks) so truncation (of points and of voxels), the grid's full
+// policy and window resets are reached quickly.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -52,18 +53,27 @@ class Bytes {
 /// A coordinate: mostly street-sized (cm resolution, +-327 m), sometimes any float.
 double coord_m(Bytes* in, bool raw) { return raw ? double{in->raw_float()} : 0.01 * in->i16(); }
 
-using Storage = skyray::StaticMapStorage<4, 96, 256, false, 64>;
+using Storage = skyray::StaticMapStorage<4, 96, 256, false, 64, 48>;
 Storage g_storage;  // static: allocated once, re-initialised per input
 LidarPoint g_points[200];
 LidarPoint g_no_return[40];
 
 [[noreturn]] void fail() { __builtin_trap(); }
 
-/// The grid holds exactly the ring's points, and its voxel count is its live slots.
+/// The grid holds exactly the ring's points, each frame's records sum to its
+/// point count, and the grid's voxel count is its live slots.
 void check_books(const skyray::SlidingWindowMap& map) {
   if (map.stats().inconsistencies != 0) fail();
   std::uint64_t in_ring = 0;
-  for (std::uint32_t f = 0; f < map.ring().size(); ++f) in_ring += map.ring().frame(f).point_count;
+  for (std::uint32_t f = 0; f < map.ring().size(); ++f) {
+    std::uint64_t in_records = 0;
+    for (const skyray::FrameVoxel& v : map.ring().frame_voxels(f)) {
+      if (v.count == 0) fail();
+      in_records += v.count;
+    }
+    if (in_records != map.ring().frame(f).point_count || map.ring().frame_voxels(f).size() > 48) fail();
+    in_ring += map.ring().frame(f).point_count;
+  }
   std::uint64_t in_grid = 0;
   std::uint32_t live = 0;
   for (const skyray::VoxelSlot& s : map.grid().slots()) {
@@ -118,7 +128,8 @@ void insert(skyray::SlidingWindowMap* map, Bytes* in) {
                                   r.downsampled + r.truncated + r.refused_by_grid;
   if (accounted != n) fail();
   if ((r.truncated > 0 || r.refused_by_grid > 0) != (r.status == skyray::Status::kCapacityExceeded)) fail();
-  if (r.seq == 0 || map->ring().size() == 0 || map->ring().frame(map->ring().size() - 1).point_count != r.stored_points)
+  if (r.seq == 0 || map->ring().size() == 0 || map->ring().frame(map->ring().size() - 1).point_count != r.stored_points ||
+      map->ring().frame_voxels(map->ring().size() - 1).size() != r.stored_voxels)
     fail();
 }
 

@@ -14,3 +14,4 @@ skyray_add_gtest(test_voxel_grid_marks SOURCES test_voxel_grid_marks.cpp LIBS sk
 skyray_add_gtest(test_recent_key_filter SOURCES test_recent_key_filter.cpp LIBS skyray_map LABELS map)
 skyray_add_gtest(test_map_transient_range SOURCES test_map_transient_range.cpp LIBS skyray_map LABELS map)
 skyray_add_gtest(test_voxel_dda SOURCES test_voxel_dda.cpp LIBS skyray_map LABELS map)
+skyray_add_gtest(test_frame_ring SOURCES test_frame_ring.cpp LIBS skyray_map LABELS map)

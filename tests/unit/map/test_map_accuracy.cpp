@@ -5,6 +5,8 @@
 // the specular rule vs the nearest-candidate rule. Figures are printed for
 // docs/map.md and asserted against the task's bounds.
 #include <gtest/gtest.h>
+
+#include <deque>
 #include <nanoflann.hpp>
 
 #include <algorithm>
@@ -92,11 +94,19 @@ TEST(MapAccuracy, GridDetectsAtLeastAsWellAsBestKdTree) {
   Rates var[kVariants][3];
   std::vector<Cloud> clouds;
   std::vector<std::vector<Sample>> epoch_samples;
+  std::deque<std::pair<Eigen::Vector3d, std::vector<PackedPoint>>> window;  // the paper map's frames, filtered
   for (int i = 0; i < 290; ++i) {
     const Eigen::Vector3d pos(-2.0, -200.0 + 1.0 * i, 1.9);
     const ScanFrame f = scan(street.near(pos, 110.0), pos, deg(90), bp, 0.03 * i);
     fx.insert(f);
-    fx_paper.insert(f);
+    const InsertReport rp = fx_paper.insert(f);
+    // The kd-tree sees the same SWM: the frames the paper-mode map holds, through
+    // the insert's own filters (the window keeps voxels, not points).
+    std::vector<PackedPoint> kept(40000);
+    kept.resize(fx_paper.map.filter_points(f.input(), Span<PackedPoint>(kept.data(), kept.size())));
+    ASSERT_EQ(rp.stored_points, kept.size());
+    window.emplace_back(f.t, std::move(kept));
+    while (window.size() > fx_paper.map.ring().size()) window.pop_front();
     if (i >= 199 && (i - 199) % 30 == 0) {
       // An epoch: 1000 random satellites from the antenna 0.1 m above the LiDAR.
       const Eigen::Vector3d a = pos + Eigen::Vector3d(0, 0, 0.1);
@@ -119,12 +129,10 @@ TEST(MapAccuracy, GridDetectsAtLeastAsWellAsBestKdTree) {
         }
         ss.push_back(smp);
       }
-      // The kd-tree sees the same SWM (the paper-mode map's stored points).
       Cloud c;
-      for (std::uint32_t k = 0; k < fx_paper.map.ring().size(); ++k) {
-        const FrameRecord& rec = fx_paper.map.ring().frame(k);
-        for (const PackedPoint& pp : fx_paper.map.ring().frame_points(k)) {
-          const Eigen::Vector3d p = SlidingWindowMap::unpack(rec, pp);
+      for (const auto& [origin, pts] : window) {
+        for (const PackedPoint& pp : pts) {
+          const Eigen::Vector3d p = origin + 0.01 * Eigen::Vector3d(pp.x_cm, pp.y_cm, pp.z_cm);
           c.pts.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
         }
       }

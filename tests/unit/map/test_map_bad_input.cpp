@@ -89,10 +89,17 @@ TEST(MapBadInput, QuaternionNormPolicy) {
   EXPECT_EQ(fx.insert(f).status, Status::kInvalidArgument);
   EXPECT_EQ(fx.map.ring().size(), 1u);
   EXPECT_EQ(fx.map.stats().frames_rejected, 3u);
-  // The renormalised rotation was applied as a unit rotation: the point sits at (5, 0, 2.9).
+  // The renormalised rotation was applied as a unit rotation: the point sits at (5, 0, 2.9)...
+  PackedPoint pp;
+  f.q = Eigen::Quaterniond(1.005, 0, 0, 0);
+  ASSERT_EQ(fx.map.filter_points(f.input(), Span<PackedPoint>(&pp, 1)), 1u);
   const FrameRecord& rec = fx.map.ring().frame(0);
-  const Eigen::Vector3d p = SlidingWindowMap::unpack(rec, fx.map.ring().frame_points(0)[0]);
-  EXPECT_LT((p - Eigen::Vector3d(5, 0, 2.9)).norm(), 0.011);
+  EXPECT_LT((SlidingWindowMap::unpack(rec, pp) - Eigen::Vector3d(5, 0, 2.9)).norm(), 0.011);
+  // ... and the window's one voxel is that point's.
+  ASSERT_EQ(fx.map.ring().frame_voxels(0).size(), 1u);
+  const VoxelKey k = FrameRing::key_of(rec, fx.map.ring().frame_voxels(0)[0]);
+  EXPECT_EQ(k, (VoxelKey{10, 0, 5}));
+  EXPECT_EQ(fx.map.ring().frame_voxels(0)[0].count, 1u);
 }
 
 TEST(MapBadInput, PoseFarFromWindowResetsIt) {

@@ -1,7 +1,7 @@
 // Done-when 2: thousands of random insert/evict steps keep the incremental
 // grid equal to a grid rebuilt from scratch (std::map, test code) from the
-// frames in the window; and the window holds exactly the last N_sw frames'
-// filtered points, computed independently here.
+// last N_sw frames' filtered points, computed independently here; and each
+// window frame's voxel records are exactly those points per voxel.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -23,45 +23,57 @@ struct Cell {
 };
 using Key = std::tuple<std::int32_t, std::int32_t, std::int32_t>;
 
-std::map<Key, Cell> rebuild(const SlidingWindowMap& map) {
+struct ExpectedFrame {
+  Eigen::Vector3d t;
+  std::vector<PackedPoint> pts;
+};
+
+Key key_of_point(const Eigen::Vector3d& origin, const PackedPoint& pp, double v) {
+  const Eigen::Vector3d p = origin + 0.01 * Eigen::Vector3d(pp.x_cm, pp.y_cm, pp.z_cm);
+  return Key{static_cast<std::int32_t>(std::floor(p.x() / v)), static_cast<std::int32_t>(std::floor(p.y() / v)),
+             static_cast<std::int32_t>(std::floor(p.z() / v))};
+}
+
+/// Per voxel: count and offset sums of one frame's points.
+void add_frame(const ExpectedFrame& f, double v, std::map<Key, Cell>* g) {
+  for (const PackedPoint& pp : f.pts) {
+    const Eigen::Vector3d p = f.t + 0.01 * Eigen::Vector3d(pp.x_cm, pp.y_cm, pp.z_cm);
+    const Key k = key_of_point(f.t, pp, v);
+    Cell& c = (*g)[k];
+    ++c.count;
+    c.sum[0] += std::lround((p.x() - std::get<0>(k) * v) * 100.0);
+    c.sum[1] += std::lround((p.y() - std::get<1>(k) * v) * 100.0);
+    c.sum[2] += std::lround((p.z() - std::get<2>(k) * v) * 100.0);
+  }
+}
+
+std::map<Key, Cell> rebuild(const std::deque<ExpectedFrame>& window, double v) {
   std::map<Key, Cell> g;
-  const double v = map.voxel_size_m();
-  for (std::uint32_t f = 0; f < map.ring().size(); ++f) {
-    const FrameRecord& rec = map.ring().frame(f);
-    for (const PackedPoint& pp : map.ring().frame_points(f)) {
-      const Eigen::Vector3d p = rec.origin_m + 0.01 * Eigen::Vector3d(pp.x_cm, pp.y_cm, pp.z_cm);
-      const Key k{static_cast<std::int32_t>(std::floor(p.x() / v)), static_cast<std::int32_t>(std::floor(p.y() / v)),
-                  static_cast<std::int32_t>(std::floor(p.z() / v))};
-      Cell& c = g[k];
-      ++c.count;
-      c.sum[0] += std::lround((p.x() - std::get<0>(k) * v) * 100.0);
-      c.sum[1] += std::lround((p.y() - std::get<1>(k) * v) * 100.0);
-      c.sum[2] += std::lround((p.z() - std::get<2>(k) * v) * 100.0);
-    }
+  for (const ExpectedFrame& f : window) add_frame(f, v, &g);
+  return g;
+}
+
+/// The records of window frame i summed per voxel.
+std::map<Key, Cell> records_of(const SlidingWindowMap& map, std::uint32_t i) {
+  std::map<Key, Cell> g;
+  const FrameRecord& rec = map.ring().frame(i);
+  for (const FrameVoxel& fv : map.ring().frame_voxels(i)) {
+    const VoxelKey k = FrameRing::key_of(rec, fv);
+    Cell& c = g[Key{k.x, k.y, k.z}];
+    c.count += fv.count;
+    for (int a = 0; a < 3; ++a) c.sum[a] += fv.sum_cm[a];
   }
   return g;
 }
 
-template <typename It>
-std::vector<std::tuple<int, int, int>> sorted_cm(It b, It e) {
-  std::vector<std::tuple<int, int, int>> v;
-  for (It it = b; it != e; ++it) v.emplace_back(it->x_cm, it->y_cm, it->z_cm);
-  std::sort(v.begin(), v.end());
-  return v;
-}
-
-/// True when no voxel's points are split into two runs.
-bool grouped_by_voxel(const SlidingWindowMap& map, const FrameRecord& rec, Span<const PackedPoint> pts) {
-  const double v = map.voxel_size_m();
-  std::vector<Key> runs;
-  for (const PackedPoint& pp : pts) {
-    const Eigen::Vector3d p = rec.origin_m + 0.01 * Eigen::Vector3d(pp.x_cm, pp.y_cm, pp.z_cm);
-    const Key k{static_cast<std::int32_t>(std::floor(p.x() / v)), static_cast<std::int32_t>(std::floor(p.y() / v)),
-                static_cast<std::int32_t>(std::floor(p.z() / v))};
-    if (runs.empty() || runs.back() != k) runs.push_back(k);
+bool same_cells(const std::map<Key, Cell>& a, const std::map<Key, Cell>& b) {
+  if (a.size() != b.size()) return false;
+  for (auto ia = a.begin(), ib = b.begin(); ia != a.end(); ++ia, ++ib) {
+    if (ia->first != ib->first || ia->second.count != ib->second.count) return false;
+    for (int k = 0; k < 3; ++k)
+      if (ia->second.sum[k] != ib->second.sum[k]) return false;
   }
-  std::sort(runs.begin(), runs.end());
-  return std::adjacent_find(runs.begin(), runs.end()) == runs.end();
+  return true;
 }
 
 /// Compares the live table with the rebuilt one; returns the number of differences.
@@ -110,11 +122,6 @@ int compare(const SlidingWindowMap& map, const std::map<Key, Cell>& ref) {
   if (bits != live) ++diff;
   return diff;
 }
-
-struct ExpectedFrame {
-  Eigen::Vector3d t;
-  std::vector<PackedPoint> pts;
-};
 
 TEST(MapProperty, IncrementalGridEqualsRebuildOverRandomSteps) {
   MapParams prm;
@@ -178,28 +185,30 @@ TEST(MapProperty, IncrementalGridEqualsRebuildOverRandomSteps) {
                          static_cast<std::int16_t>(std::lround(m.z() * 100))});
       }
       if (rep.truncated > 0) ++truncations;
-      if (rep.refused_by_grid == 0) {
-        ASSERT_EQ(rep.stored_points, e.pts.size()) << "step " << step;
-      } else {
-        // Full policy: refused points are dropped; what remains must be a subsequence.
-        std::vector<PackedPoint> kept(fx.map.ring().frame_points(fx.map.ring().size() - 1).begin(),
-                                      fx.map.ring().frame_points(fx.map.ring().size() - 1).end());
+      if (rep.refused_by_grid > 0) {
+        // Full policy: a refused voxel's points are dropped whole. Keep the
+        // expected points of the voxels the frame's records hold; the rest
+        // must be exactly the refused count.
+        const std::map<Key, Cell> held = records_of(fx.map, fx.map.ring().size() - 1);
+        std::vector<PackedPoint> kept;
+        for (const PackedPoint& pp : e.pts)
+          if (held.count(key_of_point(e.t, pp, fx.map.voxel_size_m())) == 1) kept.push_back(pp);
+        ASSERT_EQ(e.pts.size() - kept.size(), rep.refused_by_grid) << "step " << step;
         e.pts = kept;
       }
+      ASSERT_EQ(rep.stored_points, e.pts.size()) << "step " << step;
       window.push_back(e);
     }
     ASSERT_EQ(fx.map.ring().size(), window.size()) << "step " << step;
     for (std::uint32_t i = 0; i < window.size(); ++i) {
-      const Span<const PackedPoint> got = fx.map.ring().frame_points(i);
-      ASSERT_EQ(got.size(), window[i].pts.size());
       ASSERT_EQ((fx.map.ring().frame(i).origin_m - window[i].t).norm(), 0.0);
-      // The same points (the map stores them grouped by voxel, so compare as multisets)...
-      ASSERT_TRUE(sorted_cm(got.begin(), got.end()) == sorted_cm(window[i].pts.begin(), window[i].pts.end()))
-          << "step " << step << " frame " << i;
-      // ...and each voxel's points contiguous: evict walks them as runs.
-      ASSERT_TRUE(grouped_by_voxel(fx.map, fx.map.ring().frame(i), got)) << "step " << step << " frame " << i;
+      ASSERT_EQ(fx.map.ring().frame(i).point_count, window[i].pts.size()) << "step " << step << " frame " << i;
+      // The frame's records are its independently filtered points, per voxel.
+      std::map<Key, Cell> want;
+      add_frame(window[i], fx.map.voxel_size_m(), &want);
+      ASSERT_TRUE(same_cells(records_of(fx.map, i), want)) << "step " << step << " frame " << i;
     }
-    ASSERT_EQ(compare(fx.map, rebuild(fx.map)), 0) << "step " << step;
+    ASSERT_EQ(compare(fx.map, rebuild(window, fx.map.voxel_size_m())), 0) << "step " << step;
     ASSERT_EQ(fx.map.stats().inconsistencies, 0u);
     ++steps_checked;
   }
