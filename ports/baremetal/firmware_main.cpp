@@ -117,9 +117,10 @@ int print_sizes() {
 
 /// The configuration, as pipeline_replay's options (tests/tools/firmware_pipeline_check.sh).
 int print_config() {
-  std::printf("config %s lidar %s capacity %u:%u:%u:%u frame-points %u max-obs %d\n", config::kName, config::kLidarModel,
-              static_cast<unsigned>(config::kWindowFrames), static_cast<unsigned>(config::kPointsPerFrame),
-              static_cast<unsigned>(config::kGridSlots), static_cast<unsigned>(config::kBrickSlots),
+  std::printf("config %s lidar %s capacity %u:%u:%u:%u:%u frame-points %u max-obs %d\n", config::kName,
+              config::kLidarModel, static_cast<unsigned>(config::kWindowFrames),
+              static_cast<unsigned>(config::kPointsPerFrame), static_cast<unsigned>(config::kGridSlots),
+              static_cast<unsigned>(config::kBrickSlots), static_cast<unsigned>(config::kVoxelsPerFrame),
               static_cast<unsigned>(config::kRevolutionPoints), config::kMaxObsPerEpoch);
   return 0;
 }

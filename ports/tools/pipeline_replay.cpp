@@ -14,6 +14,7 @@
 
 #include "hal/app/lidar_aided_runner.hpp"
 #include "hal/app/pipeline_line.hpp"
+#include "core/map/map_storage.hpp"
 #include "ports/lidar_io/map_arena.hpp"
 #include "skyray/config.hpp"
 
@@ -47,7 +48,7 @@ class StdoutLines final : public hal::EpochOutputSink {
 int usage() {
   std::fprintf(stderr,
                "usage: pipeline_replay <gnss.ubx> <lidar.pcap> <mt.bin> <odom.bin> <rig.bin> [--systems GCE]\n"
-               "         [--model VLP-16|HDL-32E] [--capacity frames:points:slots:bricks] [--frame-points N] [--chunk N]\n");
+               "         [--model VLP-16|HDL-32E] [--capacity frames:points:slots:bricks[:voxels]] [--frame-points N] [--chunk N]\n");
   return 2;
 }
 
@@ -72,9 +73,12 @@ int main(int argc, char** argv) {
       else if (m == "HDL-32E") model = hal::VelodyneModel::kHdl32e;
       else return usage();
     } else if (std::strcmp(argv[i], "--capacity") == 0 && has_value) {
-      unsigned f = 0, p = 0, s = 0, b = 0;
-      if (std::sscanf(argv[++i], "%u:%u:%u:%u", &f, &p, &s, &b) != 4 || f == 0 || p == 0) return usage();
+      // frames:points:slots:bricks[:voxels]; without voxels, the storage's default for that frame size.
+      unsigned f = 0, p = 0, s = 0, b = 0, v = 0;
+      const int n = std::sscanf(argv[++i], "%u:%u:%u:%u:%u", &f, &p, &s, &b, &v);
+      if ((n != 4 && n != 5) || f == 0 || p == 0 || (n == 5 && v == 0)) return usage();
       cap.frames = f, cap.points_per_frame = p, cap.grid_slots = s, cap.brick_slots = b;
+      cap.voxels_per_frame = n == 5 ? v : default_voxels_per_frame(p);
     } else if (std::strcmp(argv[i], "--frame-points") == 0 && has_value) {
       frame_points = std::strtoul(argv[++i], nullptr, 10);
     } else if (std::strcmp(argv[i], "--chunk") == 0 && has_value) {
@@ -123,11 +127,12 @@ int main(int argc, char** argv) {
   const auto& es = runner->engine().stats();
   std::fprintf(stderr,
                "pipeline_replay (%s build): %u epochs, %u frames (%u truncated, %u rejected), %u attitude, %u odometry, "
-               "%u ephemerides, epoch overruns %u, out-of-order samples %u; map %u frames x %u points, %u slots, "
-               "%u bricks (%.1f MB)\n",
+               "%u ephemerides, epoch overruns %u, out-of-order samples %u; map %u frames x %u points / %u voxels, "
+               "%u slots, %u bricks (%.1f MB)\n",
                config::kName, rs.epochs, rs.frames, rs.frames_truncated, es.frames_rejected, rs.attitude_samples,
                rs.odometry_samples, es.ephemerides, es.epoch_overruns, runner->engine().history_out_of_order(),
-               cap.frames, cap.points_per_frame, cap.grid_slots, cap.brick_slots, static_cast<double>(arena.bytes()) / 1e6);
+               cap.frames, cap.points_per_frame, cap.voxels_per_frame, cap.grid_slots, cap.brick_slots,
+               static_cast<double>(arena.bytes()) / 1e6);
   for (std::FILE* f : files) std::fclose(f);
   return es.epoch_overruns == 0 ? 0 : 3;
 }

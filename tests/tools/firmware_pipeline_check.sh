@@ -25,7 +25,7 @@ qemu() {
   timeout "$QEMU_TIMEOUT_S" qemu-system-arm -M mps2-an500 -nographic -monitor none -serial none \
     -semihosting-config "$args" -kernel "$M7/skyray_fw.elf" < /dev/null
 }
-# config <name> lidar <model> capacity F:P:S:B frame-points N max-obs M
+# config <name> lidar <model> capacity F:P:S:B:V frame-points N max-obs M
 read -r _ CONFIG _ MODEL _ CAPACITY _ FRAME_POINTS _ MAX_OBS <<< "$(qemu --config)"
 "$HOST/pipeline_replay" "${S[@]}" --model "$MODEL" --capacity "$CAPACITY" --frame-points "$FRAME_POINTS" \
   --chunk 333 > "$TMP/host.txt" 2> "$TMP/host.log"
