@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/common/always_inline.hpp"
 #include "core/map/voxel_dda.hpp"
 
 namespace skyray {
@@ -84,7 +85,7 @@ struct PointFilter {
         min_r2(prm.min_range_m * prm.min_range_m),
         max_r2(prm.max_range_m * prm.max_range_m),
         ground_z(-prm.lidar_height_m + prm.ground_band_m) {}
-  PointVerdict operator()(double x, double y, double z) const {
+  SKYRAY_ALWAYS_INLINE PointVerdict operator()(double x, double y, double z) const {
     if (!finite3(x, y, z)) return PointVerdict::kNonfinite;
     const double r2 = x * x + y * y + z * z;
     if (r2 < min_r2 || r2 > max_r2) return PointVerdict::kOutOfRange;
@@ -97,7 +98,7 @@ struct PointFilter {
 };
 
 /// A kept point rotated into the map frame and packed as cm offsets from the sensor.
-inline PackedPoint pack_point(const Eigen::Matrix3d& r, double x, double y, double z) {
+SKYRAY_ALWAYS_INLINE PackedPoint pack_point(const Eigen::Matrix3d& r, double x, double y, double z) {
   const Eigen::Vector3d rel = r * Eigen::Vector3d(x, y, z);
   return PackedPoint{to_cm16(rel.x()), to_cm16(rel.y()), to_cm16(rel.z())};
 }
