@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/map/map_storage.hpp"
 #include "core/pipeline/nlos_pipeline.hpp"
 
 #include <cstdio>
@@ -194,6 +195,30 @@ TEST(PipelineConfig, ModeOverridesAndUnknownKeys) {
   err = ParseError();
   EXPECT_FALSE(parse_pipeline_config("k_w: 2\n", "r.yaml", &p, &cap, &err));
   EXPECT_EQ(err.field, "k_w");
+}
+
+TEST(PipelineConfig, VoxelSlotFollowsTheFrameSizeUnlessGiven) {
+  PipelineParams p = PipelineParams::skyray_mode();
+  ParseError err;
+  MapCapacity cap;
+  EXPECT_EQ(cap.voxels_per_frame, config::kVoxelsPerFrame);  // the build's configuration
+  // A frame size alone: the voxel slot the storage gives that size by default.
+  ASSERT_TRUE(parse_pipeline_config("capacity: {points_per_frame: 100000}\n", "a.yaml", &p, &cap, &err))
+      << err.to_string();
+  EXPECT_EQ(cap.points_per_frame, 100000u);
+  EXPECT_EQ(cap.voxels_per_frame, default_voxels_per_frame(100000));
+  EXPECT_EQ(cap.voxels_per_frame, 25000u);
+  // Both given: taken as written, in either order.
+  cap = MapCapacity();
+  ASSERT_TRUE(parse_pipeline_config("capacity: {voxels_per_frame: 9000, points_per_frame: 30000}\n", "b.yaml", &p, &cap,
+                                    &err))
+      << err.to_string();
+  EXPECT_EQ(cap.voxels_per_frame, 9000u);
+  EXPECT_EQ(cap.points_per_frame, 30000u);
+  // Zero is refused like the other capacities.
+  err = ParseError();
+  EXPECT_FALSE(parse_pipeline_config("capacity: {voxels_per_frame: 0}\n", "c.yaml", &p, &cap, &err));
+  EXPECT_EQ(err.field, "capacity");
 }
 
 }  // namespace
