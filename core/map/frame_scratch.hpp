@@ -43,6 +43,8 @@ class FrameScratch {
   bool test_and_set(std::uint64_t key);
   ScratchEntry* find(std::uint64_t key);
   std::uint32_t size() const { return n_used_; }
+  /// Distinct keys it can hold (entries.size() of init).
+  std::uint32_t capacity() const { return static_cast<std::uint32_t>(entries_.size()); }
   ScratchEntry& entry(std::uint32_t i) { return entries_[i]; }
 
  private:

@@ -138,7 +138,6 @@ Status SlidingWindowMap::init(const MapParams& params, const MapStorageView& s) 
   if (st != Status::kOk) return st;
   st = group_.init(s.group_index, s.group_entries);
   if (st != Status::kOk) return st;
-  points_per_frame_ = s.points_per_frame;
   has_downsample_ = false;
   if (params.downsample_m > 0.0) {
     if (s.downsample_entries.size() != s.points_per_frame) return Status::kInvalidArgument;
@@ -221,7 +220,7 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
   rec.seq = seq;
   rec.point_count = 0;
   rec.voxel_count = 0;
-  const std::uint32_t cap = points_per_frame_;
+  const std::uint32_t cap = group_.capacity();  // points_per_frame
   const PointFilter keep(params_);
   const double ds_inv = params_.downsample_m > 0.0 ? 1.0 / params_.downsample_m : 0.0;
   group_.reset();

@@ -125,7 +125,6 @@ class SlidingWindowMap {
   FrameRing ring_;
   FrameScratch group_;
   FrameScratch downsample_;
-  std::uint32_t points_per_frame_ = 0;
   /// Column tops the current carve_frame() call has marked observed (b): a repeated
   /// mark by the same frame changes nothing, so it skips the table probe.
   RecentKeyFilter<9> marked_tops_;

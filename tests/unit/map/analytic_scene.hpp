@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <optional>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "core/map/lidar_frame.hpp"
@@ -201,6 +202,14 @@ inline ScanFrame scan(const Scene& scene, const Eigen::Vector3d& t, double yaw_r
 }
 
 /// A frame holding world points (converted to the LiDAR frame at pose t, identity rotation).
+/// A frame of the given LiDAR-frame points, sensor at t, no rotation.
+inline ScanFrame frame_at(const Eigen::Vector3d& t, std::vector<LidarPoint> pts) {
+  ScanFrame f;
+  f.t = t;
+  f.points = std::move(pts);
+  return f;
+}
+
 inline ScanFrame frame_from_world(const std::vector<Eigen::Vector3d>& world, const Eigen::Vector3d& t) {
   ScanFrame f;
   f.t = t;

@@ -21,13 +21,6 @@ MapParams plain_params() {
   return p;
 }
 
-ScanFrame frame_at(const Eigen::Vector3d& t, std::vector<LidarPoint> pts) {
-  ScanFrame f;
-  f.t = t;
-  f.points = std::move(pts);
-  return f;
-}
-
 std::uint64_t grid_points(const SlidingWindowMap& m) {
   std::uint64_t n = 0;
   for (const VoxelSlot& s : m.grid().slots())

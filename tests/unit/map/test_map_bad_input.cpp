@@ -15,13 +15,6 @@ using Fx = MapFixture<3, 100, 1024>;
 constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-ScanFrame frame_at(const Eigen::Vector3d& t, std::vector<LidarPoint> pts) {
-  ScanFrame f;
-  f.t = t;
-  f.points = std::move(pts);
-  return f;
-}
-
 TEST(MapBadInput, NonFiniteAndOutOfRangePointsAreDroppedAndCounted) {
   Fx fx;
   const auto rep = fx.insert(frame_at({0, 0, 1.9}, {{kNan, 1, 1}, {5, kInf, 1}, {5, 1, -kInf}, {200, 0, 0},
