@@ -175,9 +175,15 @@ TEST(UdpSocket, LoopbackDatagramsKeepBoundariesAndCarryKernelTimes) {
   ASSERT_EQ(c2.status, PortStatus::kOk);
   EXPECT_EQ(c2.size, 512u);
   EXPECT_EQ(c2.dst_port, rx.local_port());
-  EXPECT_GE(c1.source_time_ns, before);  // kernel receive stamp inside the send..read window
-  EXPECT_LE(c2.source_time_ns, after);
-  EXPECT_LE(c1.source_time_ns, c2.source_time_ns);
+  // Kernel receive stamps inside the send..read window. Not their order: the
+  // first datagram after SO_TIMESTAMPNS is enabled can be stamped at recvmsg
+  // time instead of at arrival (Linux enables rx stamping through a deferred
+  // static key, and an unstamped skb is stamped when read), so it may carry a
+  // later time than the second one (seen once in CI under ASan: 36.5 us).
+  for (const ReadChunk* c : {&c1, &c2}) {
+    EXPECT_GE(c->source_time_ns, before);
+    EXPECT_LE(c->source_time_ns, after);
+  }
   // A datagram larger than the buffer is cut and flagged, not merged with the next.
   ASSERT_TRUE(tx.write(a.data(), a.size()));
   const ReadChunk c3 = rx.read(buf, 100, 500);
