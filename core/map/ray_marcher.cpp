@@ -218,10 +218,71 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
            (b.y >> kBrickShift) == ((b.y + NB - 1) >> kBrickShift) &&
            (b.z >> kBrickShift) == ((b.z + NB - 1) >> kBrickShift);
   };
-  const auto block_inside = [&](const VoxelKey& b, const VoxelKey& brick) { return in_one_brick(b) && brick_of(b) == brick; };
   const double inv_step = 1.0 / step;
   const Eigen::Vector3d inv_u(u.x() != 0.0 ? 1.0 / u.x() : 0.0, u.y() != 0.0 ? 1.0 / u.y() : 0.0,
                               u.z() != 0.0 ? 1.0 / u.z() : 0.0);
+  // Block bases whose NB^3 voxels all lie in the bricks lo..hi: [lo 8, hi 8 + 8 - NB] per axis.
+  const auto base_in_bricks = [](const VoxelKey& b, const VoxelKey& lo, const VoxelKey& hi) {
+    return b.x >= lo.x * 8 && b.x <= hi.x * 8 + 8 - NB && b.y >= lo.y * 8 && b.y <= hi.y * 8 + 8 - NB &&
+           b.z >= lo.z * 8 && b.z <= hi.z * 8 + 8 - NB;
+  };
+  // Skips every step after k whose block stays in the empty bricks lo..hi:
+  // block base in [L, H] per axis <=> p in [(L+off) v, (H+1+off) v).
+  // The box exit, with the per-march inverse direction (four divisions per
+  // skip were a fifth of the sweep's time in perf), only estimates the last
+  // step inside; the step's own block base, computed as the loop computes it,
+  // decides. Steps are monotone along the ray and the box is convex, so the
+  // steps inside are k..k_last: back off from an estimate one step too far.
+  // That includes an exit exactly on a step: its block already reaches into
+  // the next brick, and the exact division form skipped it (test
+  // EmptyBrickSkipStopsBeforeAStepOnTheBrickFace).
+  // Written out rather than a ray_box_exit_m variant taking the inverse:
+  // through lo/hi vectors the sweep was 5 % slower (0.200 -> 0.210 ms, three
+  // alternating runs), only the face the ray leaves by is computed here.
+  const auto skip_empty = [&](std::uint32_t k_now, const VoxelKey& lo, const VoxelKey& hi) {
+    if (k_now < profile.size()) profile[k_now] = 0;
+    double t_exit = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      if (u[a] == 0.0) continue;
+      const std::int32_t lo_a = a == 0 ? lo.x : (a == 1 ? lo.y : lo.z);
+      const std::int32_t hi_a = a == 0 ? hi.x : (a == 1 ? hi.y : hi.z);
+      const double face = u[a] > 0.0 ? ((hi_a * 8 + off) + (8 - (NB - 1))) * v : (lo_a * 8 + off) * v;
+      const double t = (face - o[a]) * inv_u[a];
+      t_exit = t < t_exit ? t : t_exit;
+    }
+    const double k_est = std::floor((t_exit - start_m) * inv_step);
+    const std::uint32_t k_cap = (n_steps < k_top ? n_steps : k_top) - 1;  // k < n_steps, k < k_top here
+    if (!(k_est > static_cast<double>(k_now))) return k_now;
+    std::uint32_t k_new = k_est >= static_cast<double>(k_cap) ? k_cap : static_cast<std::uint32_t>(k_est);
+    while (k_new > k_now && !base_in_bricks(block_base(k_new), lo, hi)) --k_new;
+    for (std::uint32_t j = k_now + 1; j <= k_new && j < profile.size(); ++j) profile[j] = 0;
+    return k_new;  // the loop increment moves to the first step outside
+  };
+  // A block across brick faces (a third of all block positions, and most of
+  // the steps left once empty bricks are skipped: a ray that leaves an empty
+  // brick enters the next one through such positions) is empty when every brick
+  // it touches is, and then (with (b)) no brick within the column depth below
+  // holds points either. The last answer is kept: the next steps mostly touch
+  // the same bricks.
+  std::uint64_t memo_span_lo = kEmptyVoxelWord, memo_span_hi = kEmptyVoxelWord;
+  bool memo_span_empty = false;
+  const auto span_empty = [&](const VoxelKey& lo, const VoxelKey& hi) {
+    const std::uint64_t wl = pack_voxel_key(lo), wh = pack_voxel_key(hi);
+    if (wl == memo_span_lo && wh == memo_span_hi) return memo_span_empty;
+    memo_span_lo = wl;
+    memo_span_hi = wh;
+    memo_span_empty = false;
+    for (std::int32_t by = lo.y; by <= hi.y; ++by) {
+      for (std::int32_t bx = lo.x; bx <= hi.x; ++bx) {
+        for (std::int32_t bz = lo.z; bz <= hi.z; ++bz)
+          if (cache.get(VoxelKey{bx * 8, by * 8, bz * 8}) != nullptr) return false;
+        if (unobs && column_bricks_below(g, VoxelKey{bx * 8, by * 8, lo.z * 8}, prm.unobserved_column_depth))
+          return false;
+      }
+    }
+    memo_span_empty = true;
+    return true;
+  };
   for (; k < n_steps; ++k) {
     const double d = start_m + k * step;
     const Eigen::Vector3d pt = o + d * u;
@@ -247,40 +308,17 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
         memo_look_down = unobs && column_bricks_below(g, b, prm.unobserved_column_depth);
       }
       look_down = memo_look_down;
-    }
-    if (one_brick && memo_empty && !look_down) {
-      if (k < profile.size()) profile[k] = 0;
-      // Skip every step whose block stays in this empty brick: block base in
-      // [B0, B0+8-n] per axis <=> p in [(B0+off) v, (B0+9-n+off) v).
-      // The box exit, with the per-march inverse direction (four divisions per
-      // skip were a fifth of the sweep's time in perf), only estimates the last
-      // step inside; the step's own block base, computed as the loop computes
-      // it, decides. Steps are monotone along the ray and the box is convex, so
-      // the steps inside are k..k_last: back off from an estimate one step too far.
-      // That includes an exit exactly on a step: its block already reaches into
-      // the next brick, and the exact division form skipped it (test
-      // EmptyBrickSkipStopsBeforeAStepOnTheBrickFace).
-      // Written out rather than a ray_box_exit_m variant taking the inverse:
-      // through lo/hi vectors the sweep was 5 % slower (0.200 -> 0.210 ms,
-      // three alternating runs), only the face the ray leaves by is computed here.
-      const VoxelKey bk = brick_of(b);
-      double t_exit = std::numeric_limits<double>::infinity();
-      for (int a = 0; a < 3; ++a) {
-        if (u[a] == 0.0) continue;
-        const std::int32_t bk_a = a == 0 ? bk.x : (a == 1 ? bk.y : bk.z);
-        const double face = ((bk_a * 8 + off) + (u[a] > 0.0 ? 8 - (NB - 1) : 0)) * v;
-        const double t = (face - o[a]) * inv_u[a];
-        t_exit = t < t_exit ? t : t_exit;
+      if (memo_empty && !look_down) {
+        const VoxelKey bk = brick_of(b);
+        k = skip_empty(k, bk, bk);
+        continue;
       }
-      const double k_est = std::floor((t_exit - start_m) * inv_step);
-      const std::uint32_t k_cap = (n_steps < k_top ? n_steps : k_top) - 1;  // k < n_steps, k < k_top here
-      if (k_est > static_cast<double>(k)) {
-        std::uint32_t k_new = k_est >= static_cast<double>(k_cap) ? k_cap : static_cast<std::uint32_t>(k_est);
-        while (k_new > k && !block_inside(block_base(k_new), bk)) --k_new;
-        for (std::uint32_t j = k + 1; j <= k_new && j < profile.size(); ++j) profile[j] = 0;
-        k = k_new;  // loop increment moves to the first step outside
+    } else {
+      const VoxelKey lo = brick_of(b), hi = brick_of(VoxelKey{b.x + NB - 1, b.y + NB - 1, b.z + NB - 1});
+      if (span_empty(lo, hi)) {
+        k = skip_empty(k, lo, hi);
+        continue;
       }
-      continue;
     }
     // One brick lookup per brick serves the whole block in the common case.
     const BrickSlot* brick = one_brick ? memo_slot : nullptr;

@@ -228,6 +228,40 @@ TEST(MarchReference, EmptyBrickSkipStopsBeforeAStepOnTheBrickFace) {
   EXPECT_LT((got.blocking_point_m - want.blocking_point_m).norm(), 1e-9);
 }
 
+TEST(MarchReference, BlocksAcrossEmptyBrickFacesAreSkippedToo) {
+  // A horizontal ray whose 2x2x2 block straddles two brick layers for its whole
+  // length (block base z = 7 mod 8) through empty space, then a wall. Skipping
+  // only blocks inside one empty brick evaluated every step of such a ray (about
+  // 180 to the wall at 90 m); the skip over the empty bricks a block touches crosses
+  // each brick pair at once. The answer must stay the reference's.
+  MapParams p;
+  p.voxel_size_m = 0.5;
+  p.step_m = 0.5;
+  p.start_offset_m = 0.5;
+  p.neighbourhood = Neighbourhood::k2x2x2;
+  p.count_threshold = 2;
+  p.unobserved_outcome = false;
+  Fx fx{p};
+  ASSERT_EQ(fx.status, Status::kOk);
+  std::vector<Eigen::Vector3d> wall;
+  for (int i = 0; i < 40; ++i) wall.emplace_back(90.1 + 0.01 * i, 0.3 + 0.02 * i, 3.9 + 0.005 * i);
+  ASSERT_EQ(fx.insert(frame_from_world(wall, Eigen::Vector3d::Zero())).stored_points, wall.size());
+  // z = 4.0 m: block base floor(8 - 0.5) = 7, voxels 7 and 8, bricks 0 and 1.
+  const Eigen::Vector3d o(0.3, 0.6, 4.0), u(1.0, 0.0, 0.0);
+  std::vector<std::uint16_t> want_profile;
+  const MarchResult want = reference_fixed(fx.map, p, o, u, &want_profile);
+  ASSERT_EQ(want.outcome, RayOutcome::kNlos);
+  std::vector<std::uint16_t> got_profile(600, 0xFFFF);
+  const MarchResult got = RayMarcher(fx.map, p).march(o, u, Span<std::uint16_t>(got_profile.data(), got_profile.size()));
+  EXPECT_EQ(got.outcome, want.outcome);
+  EXPECT_EQ(got.distance_m, want.distance_m);
+  EXPECT_EQ(got.blocking_count, want.blocking_count);
+  EXPECT_LT((got.blocking_point_m - want.blocking_point_m).norm(), 1e-9);
+  ASSERT_EQ(got.profile_size, want_profile.size());
+  for (std::size_t i = 0; i < want_profile.size(); ++i) ASSERT_EQ(got_profile[i], want_profile[i]) << "step " << i;
+  EXPECT_LT(got.steps, 60u);  // about one per 4 m brick pair crossed, plus the wall's brick
+}
+
 TEST(MarchReference, PrunedSweepFindsTheSameReflector) {
   // Without a candidate span the sweep prunes rays and plane fits that cannot
   // win; with one it evaluates everything. The winner must be the same.
