@@ -212,7 +212,6 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
     return VoxelKey{voxel_index(pt.x() * inv - off, 1.0), voxel_index(pt.y() * inv - off, 1.0),
                     voxel_index(pt.z() * inv - off, 1.0)};
   };
-  const auto block_base = [&](std::uint32_t j) { return base_at(o + (start_m + j * step) * u); };
   const auto in_one_brick = [](const VoxelKey& b) {
     return (b.x >> kBrickShift) == ((b.x + NB - 1) >> kBrickShift) &&
            (b.y >> kBrickShift) == ((b.y + NB - 1) >> kBrickShift) &&
@@ -227,34 +226,47 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
            b.z >= lo.z * 8 && b.z <= hi.z * 8 + 8 - NB;
   };
   // Skips every step after k whose block stays in the empty bricks lo..hi:
-  // block base in [L, H] per axis <=> p in [(L+off) v, (H+1+off) v).
-  // The box exit, with the per-march inverse direction (four divisions per
-  // skip were a fifth of the sweep's time in perf), only estimates the last
-  // step inside; the step's own block base, computed as the loop computes it,
-  // decides. Steps are monotone along the ray and the box is convex, so the
-  // steps inside are k..k_last: back off from an estimate one step too far.
-  // That includes an exit exactly on a step: its block already reaches into
-  // the next brick, and the exact division form skipped it (test
-  // EmptyBrickSkipStopsBeforeAStepOnTheBrickFace).
-  // Written out rather than a ray_box_exit_m variant taking the inverse:
-  // through lo/hi vectors the sweep was 5 % slower (0.200 -> 0.210 ms, three
-  // alternating runs), only the face the ray leaves by is computed here.
+  // block base in [L, H] per axis <=> p in [(L+off) v, (H+1+off) v). The
+  // steps inside are k..k_last (steps and block bases are monotone along the
+  // ray, the box is convex); k_last comes from the box exit, with the per-march
+  // inverse direction (four divisions per skip were a fifth of the sweep's time
+  // in perf). Written out rather than a ray_box_exit_m variant taking the
+  // inverse: through lo/hi vectors the sweep was 5 % slower (0.200 -> 0.210 ms,
+  // three alternating runs), only the face the ray leaves by is computed here.
+  const double exact_u_below = 1e-7 * (o.cwiseAbs().maxCoeff() + prm.max_distance_m + 1.0) * inv_step;
   const auto skip_empty = [&](std::uint32_t k_now, const VoxelKey& lo, const VoxelKey& hi) {
     if (k_now < profile.size()) profile[k_now] = 0;
     double t_exit = std::numeric_limits<double>::infinity();
+    double u_exit = 1.0;  // |u| along the axis the ray leaves by
     for (int a = 0; a < 3; ++a) {
       if (u[a] == 0.0) continue;
       const std::int32_t lo_a = a == 0 ? lo.x : (a == 1 ? lo.y : lo.z);
       const std::int32_t hi_a = a == 0 ? hi.x : (a == 1 ? hi.y : hi.z);
       const double face = u[a] > 0.0 ? ((hi_a * 8 + off) + (8 - (NB - 1))) * v : (lo_a * 8 + off) * v;
       const double t = (face - o[a]) * inv_u[a];
-      t_exit = t < t_exit ? t : t_exit;
+      if (t < t_exit) {
+        t_exit = t;
+        u_exit = std::fabs(u[a]);
+      }
     }
-    const double k_est = std::floor((t_exit - start_m) * inv_step);
+    // The last step before the exit less 1e-5 of a step. Unless the ray is
+    // nearly parallel to the face it leaves by (|u| < exact_u_below on that
+    // axis), that step's point lies >= 1e-12 x (the largest coordinate or
+    // distance + 1 m) inside the face, 10^4 times the rounding of the step
+    // points and of t_exit, so its block is inside the box without recomputing
+    // its base (that check was a fifth of the skip's time), and an exit that
+    // falls on a step is never crossed (test EmptyBrickSkipStopsBeforeAStepOnTheBrickFace).
+    // A grazing ray checks and backs off (test RaysGrazingABrickFaceMatchTheReference).
+    // Landing a step early costs one more skip. Truncation is the floor here
+    // (x >= 1): std::floor is a library call without SSE4.1 (a fifth of the
+    // skip's time in perf).
+    const double x = (t_exit - start_m) * inv_step - 1e-5;
     const std::uint32_t k_cap = (n_steps < k_top ? n_steps : k_top) - 1;  // k < n_steps, k < k_top here
-    if (!(k_est > static_cast<double>(k_now))) return k_now;
-    std::uint32_t k_new = k_est >= static_cast<double>(k_cap) ? k_cap : static_cast<std::uint32_t>(k_est);
-    while (k_new > k_now && !base_in_bricks(block_base(k_new), lo, hi)) --k_new;
+    if (!(x >= static_cast<double>(k_now) + 1.0)) return k_now;            // also NaN
+    std::uint32_t k_new = x >= static_cast<double>(k_cap) ? k_cap : static_cast<std::uint32_t>(x);
+    if (u_exit < exact_u_below) {
+      while (k_new > k_now && !base_in_bricks(base_at(o + (start_m + k_new * step) * u), lo, hi)) --k_new;
+    }
     for (std::uint32_t j = k_now + 1; j <= k_new && j < profile.size(); ++j) profile[j] = 0;
     return k_new;  // the loop increment moves to the first step outside
   };

@@ -262,6 +262,52 @@ TEST(MarchReference, BlocksAcrossEmptyBrickFacesAreSkippedToo) {
   EXPECT_LT(got.steps, 60u);  // about one per 4 m brick pair crossed, plus the wall's brick
 }
 
+TEST(MarchReference, RaysGrazingABrickFaceMatchTheReference) {
+  // An empty-brick skip trusts its exit estimate (less a margin) unless the
+  // ray is nearly parallel to the face it leaves by (|u| below ~1e-4 on that axis),
+  // where it re-checks the step it lands on. Rays climbing at 1e-7..1e-2, and
+  // at 1e-14..1e-10 crossing the z face of the blocks inside brick 0 (3.75 m)
+  // right at a wall band just above it (voxel z 8): every answer must be the
+  // reference's. Without the re-check the second kind fails (a step a margin
+  // before the estimate still rounds onto the face, and its block was skipped).
+  MapParams p;
+  p.voxel_size_m = 0.5;
+  p.step_m = 0.5;
+  p.start_offset_m = 0.5;
+  p.neighbourhood = Neighbourhood::k2x2x2;
+  p.count_threshold = 2;
+  p.unobserved_outcome = false;
+  Fx fx{p};
+  ASSERT_EQ(fx.status, Status::kOk);
+  std::vector<Eigen::Vector3d> wall;
+  for (int i = 0; i < 60; ++i) wall.emplace_back(30.1 + 0.05 * (i % 5), 0.2 + 0.1 * (i / 5), 4.01 + 0.004 * i);
+  ASSERT_EQ(fx.insert(frame_from_world(wall, Eigen::Vector3d::Zero())).stored_points, wall.size());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> log_slope(-7.0, -2.0), dz(0.0, 2e-3), yaw(-0.01, 0.01);
+  std::uniform_real_distribution<double> tiny_log_slope(-14.0, -10.0), cross_m(29.0, 30.5);
+  const RayMarcher m(fx.map, p);
+  int blocked = 0;
+  for (int i = 0; i < 2000; ++i) {
+    // Odd rays: slopes of 1e-14..1e-10 that reach the face at the wall, where
+    // a step a margin before the exit estimate still rounds onto the face.
+    const double slope = std::pow(10.0, i % 2 == 0 ? log_slope(rng) : tiny_log_slope(rng));
+    const Eigen::Vector3d o(0.3, 0.7, 3.75 - (i % 2 == 0 ? dz(rng) : slope * cross_m(rng)));
+    const Eigen::Vector3d u = Eigen::Vector3d(1.0, yaw(rng), slope).normalized();
+    std::vector<std::uint16_t> want_profile;
+    const MarchResult want = reference_fixed(fx.map, p, o, u, &want_profile);
+    std::vector<std::uint16_t> got_profile(600, 0xFFFF);
+    const MarchResult got = m.march(o, u, Span<std::uint16_t>(got_profile.data(), got_profile.size()));
+    ASSERT_EQ(got.outcome, want.outcome) << "ray " << i;
+    ASSERT_EQ(got.distance_m, want.distance_m) << "ray " << i;
+    ASSERT_EQ(got.blocking_count, want.blocking_count) << "ray " << i;
+    ASSERT_EQ(got.profile_size, std::min<std::size_t>(want_profile.size(), got_profile.size()));
+    for (std::size_t k = 0; k < got.profile_size; ++k) ASSERT_EQ(got_profile[k], want_profile[k]) << "ray " << i << " step " << k;
+    blocked += got.outcome == RayOutcome::kNlos;
+  }
+  EXPECT_GT(blocked, 200);  // the band is hit by a part of the rays, missed by the rest
+  EXPECT_LT(blocked, 1800);
+}
+
 TEST(MarchReference, PrunedSweepFindsTheSameReflector) {
   // Without a candidate span the sweep prunes rays and plane fits that cannot
   // win; with one it evaluates everything. The winner must be the same.
