@@ -57,6 +57,13 @@ struct MapParams {
   std::uint32_t count_threshold = 2;  ///< N_thres: blocked when N_k > this [points]
   std::uint32_t dda_count_threshold = 1;  ///< DDA: blocked when a voxel count > this [points]
   double start_offset_m = 0.5;      ///< first step from the antenna [m]
+  /// Local-top exit (fixed step): a climbing ray with no occupied brick left at
+  /// or above its height (less the (b) column depth) along the rest of its way
+  /// to the map's top stops there as it would have at the top, same answer and
+  /// profile, fewer steps. Taken from this many steps on, so that a ray which
+  /// leaves the top within fewer steps (the pipeline's LOS_DEFAULT, its
+  /// los_default_max_steps must stay below this) counts the same steps [-].
+  std::uint32_t local_top_exit_min_steps = 3;
   // --- reflector search (Alg. 3) --------------------------------------------
   double azimuth_res_deg = 1.0;     ///< alpha_res [deg]
   double clearance_offset_m = 1.0;  ///< restart of the clearance march beyond P toward the satellite [m]

@@ -295,6 +295,65 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
     memo_span_empty = true;
     return true;
   };
+  // Local-top exit (MapParams::local_top_exit_min_steps): after a skip, a
+  // climbing ray whose remaining way up to the map's top (or to D_thres) passes
+  // no occupied brick at or above the lowest level a later step could read
+  // there (its block, or with (b) the column depth below it) cannot be blocked
+  // any more: it jumps to the step the loop would have stopped at, with the
+  // same zero profile. On the bench street four fifths of a LOS ray's skips
+  // came after its last non-empty step, flying through empty air toward the
+  // top of the window's tallest building. The test walks the brick columns
+  // (4 m at 0.5 m voxels) under the rest of the ray in 2D (Amanatides-Woo),
+  // each at the ray's height where it enters it (the ray climbs, so that is its
+  // lowest there), with the columns a block within 2 voxels of the ray reaches;
+  // at most kMaxExitColumns, and again only once the ray has climbed a level.
+  constexpr std::uint32_t kMaxExitColumns = 48;
+  const std::uint32_t k_end = n_steps < k_top ? n_steps : k_top;
+  const bool local_exit = climbing && u.z() > 0.0 && k_end > 0;
+  const std::int32_t top_level = g.top_z_index() >> kBrickShift;
+  const auto below_voxels = static_cast<std::int32_t>(unobs ? prm.unobserved_column_depth : 0u) + 2;
+  const double col_m = v * (1 << kBrickShift), reach_m = 2.0 * v;
+  std::int32_t failed_level = std::numeric_limits<std::int32_t>::min();
+  const auto column_of_m = [&](double c_m) { return voxel_index(c_m, inv) >> kBrickShift; };
+  const auto rest_is_clear = [&](double t, double t_end) {
+    std::int32_t cx = column_of_m(o.x() + t * u.x()), cy = column_of_m(o.y() + t * u.y());
+    for (std::uint32_t n = 0; n < kMaxExitColumns; ++n) {
+      const double tx = u.x() > 0.0 ? ((cx + 1) * col_m - o.x()) * inv_u.x()
+                                    : (u.x() < 0.0 ? (cx * col_m - o.x()) * inv_u.x() : t_end);
+      const double ty = u.y() > 0.0 ? ((cy + 1) * col_m - o.y()) * inv_u.y()
+                                    : (u.y() < 0.0 ? (cy * col_m - o.y()) * inv_u.y() : t_end);
+      double t_out = tx < ty ? tx : ty;
+      if (t_out > t_end) t_out = t_end;
+      if (t_out < t) t_out = t;  // rounding at a column face
+      const std::uint32_t levels =
+          brick_level_mask((voxel_index(o.z() + t * u.z(), inv) - below_voxels) >> kBrickShift, top_level);
+      if (levels == 0u) return true;  // above the top from here on
+      const double xa = o.x() + t * u.x(), xb = o.x() + t_out * u.x();
+      const double ya = o.y() + t * u.y(), yb = o.y() + t_out * u.y();
+      const std::int32_t x0 = column_of_m((xa < xb ? xa : xb) - reach_m), x1 = column_of_m((xa < xb ? xb : xa) + reach_m);
+      const std::int32_t y0 = column_of_m((ya < yb ? ya : yb) - reach_m), y1 = column_of_m((ya < yb ? yb : ya) + reach_m);
+      for (std::int32_t by = y0; by <= y1; ++by)
+        for (std::int32_t bx = x0; bx <= x1; ++bx)
+          if ((g.column_levels(bx, by) & levels) != 0u) return false;
+      if (t_out >= t_end) return true;
+      if (tx <= ty) cx += u.x() > 0.0 ? 1 : -1;
+      else cy += u.y() > 0.0 ? 1 : -1;
+      t = t_out;
+    }
+    return false;
+  };
+  std::uint32_t skips_in_a_row = 0;
+  const auto local_top_exit = [&](std::uint32_t k_now, const VoxelKey& b) {
+    if (++skips_in_a_row < 2) return k_now;
+    if (!local_exit || r.steps < prm.local_top_exit_min_steps || k_now + 1 >= k_end) return k_now;
+    if (b.z <= failed_level) return k_now;
+    if (!rest_is_clear(start_m + (k_now + 1) * step, start_m + (k_end - 1) * step)) {
+      failed_level = b.z | ((1 << kBrickShift) - 1);  // retry once the block has climbed out of this level
+      return k_now;
+    }
+    for (std::uint32_t j = k_now + 1; j < k_end && j < profile.size(); ++j) profile[j] = 0;
+    return k_end - 1;  // the loop increment lands on k_end: above the top, or past D_thres
+  };
   for (; k < n_steps; ++k) {
     const double d = start_m + k * step;
     const Eigen::Vector3d pt = o + d * u;
@@ -322,16 +381,17 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
       look_down = memo_look_down;
       if (memo_empty && !look_down) {
         const VoxelKey bk = brick_of(b);
-        k = skip_empty(k, bk, bk);
+        k = local_top_exit(skip_empty(k, bk, bk), b);
         continue;
       }
     } else {
       const VoxelKey lo = brick_of(b), hi = brick_of(VoxelKey{b.x + NB - 1, b.y + NB - 1, b.z + NB - 1});
       if (span_empty(lo, hi)) {
-        k = skip_empty(k, lo, hi);
+        k = local_top_exit(skip_empty(k, lo, hi), b);
         continue;
       }
     }
+    skips_in_a_row = 0;
     // One brick lookup per brick serves the whole block in the common case.
     const BrickSlot* brick = one_brick ? memo_slot : nullptr;
     // N_k from the nibbles: exact unless one saturated, and then a lower bound

@@ -33,6 +33,7 @@ void VoxelGrid::clear() {
   cached_brick_key_ = kEmptyVoxelWord;
   cached_brick_ = nullptr;
   for (std::uint32_t& h : height_count_) h = 0;
+  for (std::uint32_t& c : column_levels_) c = 0;
   top_level_ = -1;
   stats_ = VoxelGridStats{};
 }
@@ -170,7 +171,7 @@ Status VoxelGrid::add(const VoxelKey& k, std::uint32_t n, const std::int32_t s_c
       for (int a = 0; a < 3; ++a) s.sum_cm[a] = s_cm[a];
       ++stats_.occupied_voxels;
       if (d > stats_.longest_probe) stats_.longest_probe = d;
-      ++bricks_[brick_index(k)];
+      if (bricks_[brick_index(k)]++ == 0) brick_cell_filled(k);
       const std::int32_t l = height_level(k.z);
       ++height_count_[l];
       if (l > top_level_) top_level_ = l;
@@ -215,7 +216,7 @@ Status VoxelGrid::remove(const VoxelKey& k, std::uint32_t n, const std::int32_t 
     return Status::kOk;
   }
   --stats_.occupied_voxels;
-  --bricks_[brick_index(k)];
+  if (--bricks_[brick_index(k)] == 0) brick_cell_emptied(k);
   brick_clear_bit(k);
   const std::int32_t l = height_level(k.z);
   --height_count_[l];

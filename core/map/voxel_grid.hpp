@@ -48,6 +48,16 @@ constexpr std::uint32_t kBrickDimX = 128, kBrickDimY = 128, kBrickDimZ = 32;
 constexpr std::uint32_t kBrickCells = kBrickDimX * kBrickDimY * kBrickDimZ;
 /// Height histogram of occupied voxels (for "stop above the map's top"), clamped.
 constexpr std::int32_t kHeightLevels = 4096;
+static_assert(kBrickDimZ == 32, "a column's brick levels are one 32-bit word");
+/// Torus levels bz_lo..bz_hi (brick z coordinates, unbounded) as bits of a
+/// column word: all 32 when the range wraps the torus, none when it is empty.
+inline std::uint32_t brick_level_mask(std::int32_t bz_lo, std::int32_t bz_hi) {
+  if (bz_lo > bz_hi) return 0u;
+  if (bz_hi - bz_lo >= static_cast<std::int32_t>(kBrickDimZ) - 1) return ~0u;
+  const auto lo = static_cast<std::uint32_t>(bz_lo) & (kBrickDimZ - 1);
+  const std::uint32_t run = (1u << (static_cast<std::uint32_t>(bz_hi - bz_lo) + 1u)) - 1u;  // 1..31 bits
+  return (run << lo) | (lo == 0 ? 0u : run >> (kBrickDimZ - lo));
+}
 
 /// Effective counts are kept per voxel in 4 bits; this value means "15 or
 /// more": the exact count is in the voxel's slot.
@@ -175,7 +185,15 @@ class VoxelGrid {
   bool brick_occupied(const VoxelKey& k) const { return bricks_[brick_index(k)] != 0; }
   /// Highest occupied voxel z index (clamped to the histogram; conservative). Empty map: INT32_MIN/2.
   std::int32_t top_z_index() const;
-
+  /// Brick levels holding voxels in the torus column of brick (bx, by): bit
+  /// (bz & 31) set while that brick cell counts any (exact mirror of the torus,
+  /// so torus aliases in z and in x, y show as occupied). The ray march's
+  /// local-top exit reads it: a climbing ray with nothing left ahead at or above
+  /// its height stops as it would at the map's top.
+  std::uint32_t column_levels(std::int32_t bx, std::int32_t by) const {
+    return column_levels_[(static_cast<std::uint32_t>(bx) & (kBrickDimX - 1)) +
+                          kBrickDimX * (static_cast<std::uint32_t>(by) & (kBrickDimY - 1))];
+  }
   const VoxelGridStats& stats() const { return stats_; }
   std::uint32_t capacity() const { return static_cast<std::uint32_t>(slots_.size()); }
   std::uint32_t occupied_bricks() const { return brick_count_; }
@@ -220,6 +238,18 @@ class VoxelGrid {
   std::uint32_t max_probe_ = 0;
   std::uint32_t max_voxels_ = 0;
   std::uint32_t height_count_[kHeightLevels] = {};
+  /// Per torus brick column, bit (bz & 31) set while that brick cell counts
+  /// voxels (an exact mirror of bricks_ != 0): column_levels().
+  std::uint32_t column_levels_[kBrickDimX * kBrickDimY] = {};
+  void brick_cell_filled(const VoxelKey& k) { column_levels_[column_index(k)] |= level_bit(k); }
+  void brick_cell_emptied(const VoxelKey& k) { column_levels_[column_index(k)] &= ~level_bit(k); }
+  static std::uint32_t column_index(const VoxelKey& k) {
+    return (static_cast<std::uint32_t>(k.x >> kBrickShift) & (kBrickDimX - 1)) +
+           kBrickDimX * (static_cast<std::uint32_t>(k.y >> kBrickShift) & (kBrickDimY - 1));
+  }
+  static std::uint32_t level_bit(const VoxelKey& k) {
+    return 1u << (static_cast<std::uint32_t>(k.z >> kBrickShift) & (kBrickDimZ - 1));
+  }
   std::int32_t top_level_ = -1;
   VoxelGridStats stats_;
 };

@@ -16,6 +16,9 @@ const char* pipeline_params_problem(const PipelineParams& p) {
     return "nlos_clear_residual_m must be >= 0 (0 = off)";
   if (!(p.nlos_clear_min_freedom > 0.0 && p.nlos_clear_min_freedom <= 1.0))
     return "nlos_clear_min_freedom must be in (0, 1]";
+  // The march's local-top exit must not change how many steps a ray that left the top early counted.
+  if (p.los_default_max_steps >= p.map.local_top_exit_min_steps)
+    return "los_default_max_steps must be below map.local_top_exit_min_steps";
   return map_params_problem(p.map);
 }
 

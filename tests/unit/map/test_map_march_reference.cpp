@@ -308,6 +308,38 @@ TEST(MarchReference, RaysGrazingABrickFaceMatchTheReference) {
   EXPECT_LT(blocked, 1800);
 }
 
+TEST(MarchReference, LocalTopExitSeesWhatTheBlockReachesAcrossAColumnFace) {
+  // A climbing ray in brick column y = 0 (y = 3.9 m) whose 2x2x2 blocks reach
+  // voxel y 8 (4.0-4.5 m), in column y = 1, where a small cluster sits 40 m
+  // ahead at the ray's height. The local-top exit walks the columns under the
+  // ray; it must include the ones the block reaches, or the ray leaves as LOS.
+  MapParams p;
+  p.unobserved_outcome = false;
+  Fx fx{p};
+  ASSERT_EQ(fx.status, Status::kOk);
+  std::vector<Eigen::Vector3d> cluster;
+  for (int i = 0; i < 6; ++i) cluster.emplace_back(40.1 + 0.05 * i, 4.1 + 0.02 * i, 6.1 + 0.03 * i);
+  ASSERT_EQ(fx.insert(frame_from_world(cluster, Eigen::Vector3d::Zero())).stored_points, cluster.size());
+  const Eigen::Vector3d o(0.3, 3.9, 2.0), u = Eigen::Vector3d(1.0, 0.0, 0.1).normalized();
+  std::vector<std::uint16_t> want_profile;
+  const MarchResult want = reference_fixed(fx.map, p, o, u, &want_profile);
+  ASSERT_EQ(want.outcome, RayOutcome::kNlos);
+  const MarchResult got = RayMarcher(fx.map, p).march(o, u);
+  EXPECT_EQ(got.outcome, want.outcome);
+  EXPECT_EQ(got.distance_m, want.distance_m);
+  // The same ray one metre lower in y misses the cluster: it leaves the top,
+  // in fewer steps than the 4 m bricks it crosses (the exit was taken).
+  const Eigen::Vector3d o2(0.3, 2.9, 2.0);
+  const MarchResult want2 = reference_fixed(fx.map, p, o2, u, &want_profile);
+  ASSERT_EQ(want2.outcome, RayOutcome::kLos);
+  ASSERT_TRUE(want2.left_top);
+  const MarchResult got2 = RayMarcher(fx.map, p).march(o2, u);
+  EXPECT_EQ(got2.outcome, RayOutcome::kLos);
+  EXPECT_TRUE(got2.left_top);
+  EXPECT_EQ(got2.distance_m, want2.distance_m);
+  EXPECT_LE(got2.steps, 4u);
+}
+
 TEST(MarchReference, PrunedSweepFindsTheSameReflector) {
   // Without a candidate span the sweep prunes rays and plane fits that cannot
   // win; with one it evaluates everything. The winner must be the same.

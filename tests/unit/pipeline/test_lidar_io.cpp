@@ -168,6 +168,11 @@ TEST(PipelineConfig, RejectedParamsNameTheirField) {
   p.los_residual_limit_m = std::nan("");
   ASSERT_NE(pipeline_params_problem(p), nullptr);
   EXPECT_EQ(std::string(pipeline_params_problem(p)).rfind("los_residual_limit_m", 0), 0u);
+  // LOS_DEFAULT counts march steps: the local-top exit must come after them.
+  p = PipelineParams::skyray_mode();
+  p.los_default_max_steps = p.map.local_top_exit_min_steps;
+  ASSERT_NE(pipeline_params_problem(p), nullptr);
+  EXPECT_EQ(std::string(pipeline_params_problem(p)).rfind("los_default_max_steps", 0), 0u);
 }
 
 TEST(PipelineConfig, ModeOverridesAndUnknownKeys) {
