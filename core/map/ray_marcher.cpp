@@ -68,6 +68,22 @@ bool column_bricks_below(const VoxelGrid& g, const VoxelKey& k, std::uint32_t de
   return false;
 }
 
+/// The (x, y) voxel columns of brick b that hold any occupied voxel, as bit
+/// (x & 7) + 8 (y & 7): per 64-bit layer word (one byte per x column, z bits),
+/// its non-zero bytes folded to their low bits and gathered into one byte.
+inline std::uint64_t occupied_columns(const BrickSlot& b) {
+  std::uint64_t m = 0;
+  for (int y = 0; y < 8; ++y) {
+    std::uint64_t t = b.bits[y];
+    t |= t >> 4;
+    t |= t >> 2;
+    t |= t >> 1;
+    t &= 0x0101010101010101ULL;
+    m |= ((t * 0x0102040810204080ULL) >> 56) << (8 * y);
+  }
+  return m;
+}
+
 bool unobserved_above_column(const SlidingWindowMap& map, std::uint32_t depth, const VoxelKey& k,
                              BrickCache* cache) {
   const std::uint32_t oldest = map.ring().size() > 0 ? map.ring().frame(0).seq : 0u;
@@ -207,6 +223,9 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
   std::uint64_t memo_brick = kEmptyVoxelWord;
   const BrickSlot* memo_slot = nullptr;
   bool memo_empty = false, memo_look_down = false;
+  // With (b): the voxel columns occupied in the block's brick or in the bricks
+  // the column walk reaches below it (occupied_columns of each).
+  std::uint64_t memo_columns_below = 0;
   std::uint32_t k = 0;
   const auto base_at = [&](const Eigen::Vector3d& pt) {
     return VoxelKey{voxel_index(pt.x() * inv - off, 1.0), voxel_index(pt.y() * inv - off, 1.0),
@@ -377,6 +396,15 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
         memo_slot = cache.get(b);
         memo_empty = memo_slot == nullptr;
         memo_look_down = unobs && column_bricks_below(g, b, prm.unobserved_column_depth);
+        memo_columns_below = 0;
+        if (unobs && !(memo_empty && !memo_look_down)) {
+          if (memo_slot != nullptr) memo_columns_below = occupied_columns(*memo_slot);
+          const auto n_below = static_cast<std::int32_t>((prm.unobserved_column_depth + 7u) >> kBrickShift);
+          for (std::int32_t i = 1; i <= n_below; ++i) {
+            const BrickSlot* below = cache.get(VoxelKey{b.x, b.y, b.z - i * (1 << kBrickShift)});
+            if (below != nullptr) memo_columns_below |= occupied_columns(*below);
+          }
+        }
       }
       look_down = memo_look_down;
       if (memo_empty && !look_down) {
@@ -452,7 +480,13 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
     }
     if (unobs && d * hz >= prm.unobserved_min_distance_m) {
       const VoxelKey here{voxel_index(pt.x(), inv), voxel_index(pt.y(), inv), voxel_index(pt.z(), inv)};
-      if (cache.nibble(here) == 0 && unobserved_above_column(map, prm.unobserved_column_depth, here, &cache)) {
+      // In a one-brick block, here lies in the block's brick: the walk can only
+      // find a column top in it or in the bricks below, so with none in here's
+      // column there is no walk (3.5 of 7.2 walks per ray on the bench street).
+      const bool column_below =
+          !one_brick || ((memo_columns_below >> ((here.x & 7) + 8 * (here.y & 7))) & 1u) != 0;
+      if (column_below && cache.nibble(here) == 0 &&
+          unobserved_above_column(map, prm.unobserved_column_depth, here, &cache)) {
         r.outcome = RayOutcome::kLikelyBlocked;
         r.distance_m = d;
         r.blocking_point_m = pt;

@@ -340,6 +340,29 @@ TEST(MarchReference, LocalTopExitSeesWhatTheBlockReachesAcrossAColumnFace) {
   EXPECT_LE(got2.steps, 4u);
 }
 
+TEST(MarchReference, UnobservedTopInsideTheRaysOwnBrickIsFound) {
+  // (b) with the column top in the same 4 m brick as the empty voxel above it:
+  // a 2.8 m wall 10 m east (top voxel z 5, brick level 0) never seen from
+  // above, and a ray passing over it at z 3.35 m (voxel 6, the same brick;
+  // its block, voxels 6-7, is clear, and the map's top is 3.5 m). The
+  // march skips the column walk where the brick and the bricks below hold no
+  // voxel in that (x, y) column; here they do, in the brick itself.
+  MapParams p;
+  Fx fx{p};
+  ASSERT_EQ(fx.status, Status::kOk);
+  std::vector<Eigen::Vector3d> wall;
+  for (int iy = 0; iy < 20; ++iy)
+    for (int iz = 0; iz < 12; ++iz) wall.emplace_back(10.1, -2.0 + 0.2 * iy, 0.3 + 0.225 * iz);
+  ASSERT_EQ(fx.insert(frame_from_world(wall, Eigen::Vector3d::Zero())).stored_points, wall.size());
+  const Eigen::Vector3d o(0.0, 1.0, 2.0), u = Eigen::Vector3d(10.25, 0.0, 1.35).normalized();  // blocks in one brick
+  std::vector<std::uint16_t> want_profile;
+  const MarchResult want = reference_fixed(fx.map, p, o, u, &want_profile);
+  ASSERT_EQ(want.outcome, RayOutcome::kLikelyBlocked);
+  const MarchResult got = RayMarcher(fx.map, p).march(o, u);
+  EXPECT_EQ(got.outcome, want.outcome);
+  EXPECT_EQ(got.distance_m, want.distance_m);
+}
+
 TEST(MarchReference, PrunedSweepFindsTheSameReflector) {
   // Without a candidate span the sweep prunes rays and plane fits that cannot
   // win; with one it evaluates everything. The winner must be the same.
