@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <vector>
 #ifdef SKYRAY_FUZZ_TRACE  // -DSKYRAY_FUZZ_TRACE: print what each operation did (to check the seeds)
 #include <cstdio>
 #define TRACE(...) std::fprintf(stderr, __VA_ARGS__)
@@ -23,6 +24,7 @@
 
 #include "core/map/map_storage.hpp"
 #include "core/map/ray_marcher.hpp"
+#include "tests/unit/map/march_reference.hpp"
 #include "core/map/reflector_search.hpp"
 
 namespace {
@@ -167,6 +169,22 @@ void march(const skyray::SlidingWindowMap& map, const skyray::MapParams& prm, By
       (r.blocking_count <= (q.march_mode == skyray::MarchMode::kVoxelDda ? q.dda_count_threshold : q.count_threshold) ||
        !r.blocking_point_m.allFinite()))
     fail();
+  if (q.march_mode != skyray::MarchMode::kFixedStep) return;
+  // Differential: the fast fixed-step march (brick nibbles, skips over empty
+  // bricks and brick faces, the local-top exit, the column masks of (b)) must
+  // answer exactly what Alg. 2 read literally answers (every block voxel of
+  // every step from the table). Same direction as march() normalises it.
+  const Eigen::Vector3d un = u / u.norm();
+  std::vector<std::uint16_t> want_profile;
+  const skyray::MarchResult want = skyray::test::reference_fixed(map, q, o, un, &want_profile);
+  TRACE("reference outcome=%d d=%.2f count=%u\n", static_cast<int>(want.outcome), want.distance_m, want.blocking_count);
+  if (r.outcome != want.outcome || r.distance_m != want.distance_m || r.blocking_count != want.blocking_count ||
+      r.left_top != want.left_top)
+    fail();
+  if (r.outcome == skyray::RayOutcome::kNlos && !((r.blocking_point_m - want.blocking_point_m).norm() <= 1e-6)) fail();
+  if (r.profile_size != std::min<std::size_t>(want_profile.size(), np)) fail();
+  for (std::size_t k = 0; k < r.profile_size; ++k)
+    if (profile[k] != want_profile[k]) fail();
 }
 
 void sweep(const skyray::SlidingWindowMap& map, Bytes* in) {

@@ -12,122 +12,12 @@
 
 #include "core/map/voxel_dda.hpp"
 #include "tests/unit/map/map_fixture.hpp"
+#include "tests/unit/map/march_reference.hpp"
 
 namespace skyray::test {
 namespace {
 
 using Fx = MapFixture<30, 40000, (1u << 16)>;
-
-/// Alg. 2 as in the paper, one table read per block voxel and step.
-MarchResult reference_fixed(const SlidingWindowMap& map, const MapParams& p, const Eigen::Vector3d& o,
-                            const Eigen::Vector3d& u, std::vector<std::uint16_t>* profile) {
-  MarchResult r;
-  const VoxelGrid& g = map.grid();
-  const double v = p.voxel_size_m, inv = 1.0 / v;
-  const int nb = p.neighbourhood == Neighbourhood::k3x3x3 ? 3 : 2;
-  const double off = nb == 3 ? 1.0 : 0.5;
-  const double top_z_m = (static_cast<double>(g.top_z_index()) + 2.0) * v;
-  const bool climbing = u.z() >= 0.0;
-  const auto n_steps = static_cast<std::uint32_t>(std::floor((p.max_distance_m - p.start_offset_m) / p.step_m)) + 1u;
-  const std::uint32_t oldest = map.ring().frame(0).seq;
-  r.distance_m = p.max_distance_m;
-  for (std::uint32_t k = 0; k < n_steps; ++k) {
-    const double d = p.start_offset_m + k * p.step_m;
-    const Eigen::Vector3d pt = o + d * u;
-    if (climbing && pt.z() > top_z_m) {
-      r.left_top = true;
-      r.distance_m = d;
-      return r;
-    }
-    const VoxelKey b{voxel_index(pt.x() * inv - off, 1.0), voxel_index(pt.y() * inv - off, 1.0),
-                     voxel_index(pt.z() * inv - off, 1.0)};
-    std::uint32_t n = 0;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (int dz = 0; dz < nb; ++dz)
-      for (int dy = 0; dy < nb; ++dy)
-        for (int dx = 0; dx < nb; ++dx) {
-          const VoxelKey q{b.x + dx, b.y + dy, b.z + dz};
-          const VoxelSlot* s = g.find(q);
-          if (s == nullptr || VoxelGrid::effective_count(*s) == 0) continue;
-          n += VoxelGrid::effective_count(*s);
-          sum += static_cast<double>(s->count) * Eigen::Vector3d(q.x * v, q.y * v, q.z * v) +
-                 0.01 * Eigen::Vector3d(s->sum_cm[0], s->sum_cm[1], s->sum_cm[2]);
-        }
-    profile->push_back(static_cast<std::uint16_t>(std::min(n, 65535u)));
-    if (n > p.count_threshold) {
-      r.outcome = RayOutcome::kNlos;
-      r.distance_m = d;
-      r.blocking_count = n;
-      r.blocking_point_m = sum / static_cast<double>(n);
-      return r;
-    }
-    if (p.unobserved_outcome && climbing) {
-      const VoxelKey here{voxel_index(pt.x(), inv), voxel_index(pt.y(), inv), voxel_index(pt.z(), inv)};
-      const VoxelSlot* hs = g.find(here);
-      if (hs != nullptr && VoxelGrid::effective_count(*hs) != 0) continue;
-      for (std::uint32_t dd = 1; dd <= p.unobserved_column_depth; ++dd) {
-        const VoxelSlot* s = g.find(VoxelKey{here.x, here.y, here.z - static_cast<std::int32_t>(dd)});
-        if (s == nullptr) continue;
-        if (VoxelGrid::effective_count(*s) == 0 && s->first_seq == kRetiredTransientSeq) continue;  // a mover's trail
-        if (VoxelGrid::effective_count(*s) != 0 && (s->above_free_seq == 0 || s->above_free_seq < oldest)) {
-          r.outcome = RayOutcome::kLikelyBlocked;
-          r.distance_m = d;
-          r.blocking_point_m = pt;
-          return r;
-        }
-        break;
-      }
-    }
-  }
-  return r;
-}
-
-/// Exact traversal, every voxel read from the table.
-MarchResult reference_dda(const SlidingWindowMap& map, const MapParams& p, const Eigen::Vector3d& o,
-                          const Eigen::Vector3d& u, std::vector<std::uint16_t>* profile) {
-  MarchResult r;
-  const VoxelGrid& g = map.grid();
-  const double v = p.voxel_size_m;
-  const bool climbing = u.z() >= 0.0;
-  const std::uint32_t oldest = map.ring().frame(0).seq;
-  VoxelDda dda;
-  dda.init(o, u, p.start_offset_m, v);
-  r.distance_m = p.max_distance_m;
-  for (int it = 0; it < 100000 && dda.t_m <= p.max_distance_m; ++it, dda.next()) {
-    if (climbing && dda.key.z > g.top_z_index()) {
-      r.left_top = true;
-      r.distance_m = dda.t_m;
-      return r;
-    }
-    const VoxelSlot* s = g.find(dda.key);
-    const std::uint32_t c = s == nullptr ? 0u : VoxelGrid::effective_count(*s);
-    // The fast march skips empty bricks without writing their voxels.
-    if (g.find_brick(dda.key) != nullptr) profile->push_back(static_cast<std::uint16_t>(std::min(c, 65535u)));
-    if (c > p.dda_count_threshold) {
-      r.outcome = RayOutcome::kNlos;
-      r.distance_m = dda.t_m;
-      r.blocking_count = c;
-      r.blocking_point_m = Eigen::Vector3d(dda.key.x * v, dda.key.y * v, dda.key.z * v) +
-                           0.01 / c * Eigen::Vector3d(s->sum_cm[0], s->sum_cm[1], s->sum_cm[2]);
-      return r;
-    }
-    if (p.unobserved_outcome && climbing && c == 0) {
-      for (std::uint32_t dd = 1; dd <= p.unobserved_column_depth; ++dd) {
-        const VoxelSlot* b = g.find(VoxelKey{dda.key.x, dda.key.y, dda.key.z - static_cast<std::int32_t>(dd)});
-        if (b == nullptr) continue;
-        if (VoxelGrid::effective_count(*b) == 0 && b->first_seq == kRetiredTransientSeq) continue;  // a mover's trail
-        if (VoxelGrid::effective_count(*b) != 0 && (b->above_free_seq == 0 || b->above_free_seq < oldest)) {
-          r.outcome = RayOutcome::kLikelyBlocked;
-          r.distance_m = dda.t_m;
-          r.blocking_point_m = o + dda.t_m * u;
-          return r;
-        }
-        break;
-      }
-    }
-  }
-  return r;
-}
 
 /// A street with a bus that drives off (carved voxels), walls taller than the
 /// LiDAR sees (unobserved columns) and dense near facades (counts > 15).

@@ -120,6 +120,21 @@ int compare(const SlidingWindowMap& map, const std::map<Key, Cell>& ref) {
     ++bits;
   }
   if (bits != live) ++diff;
+  // The per-column brick levels (the march's local-top exit) mirror the torus
+  // cells the window's voxels occupy: every level bit set has a voxel, and
+  // every voxel's level bit is set.
+  std::vector<std::uint32_t> want_levels(kBrickDimX * kBrickDimY, 0u);
+  for (const auto& [key, cell] : ref) {
+    (void)cell;
+    const VoxelKey k{std::get<0>(key), std::get<1>(key), std::get<2>(key)};
+    const std::uint32_t col = VoxelGrid::brick_index(k) % (kBrickDimX * kBrickDimY);
+    want_levels[col] |= 1u << (VoxelGrid::brick_index(k) / (kBrickDimX * kBrickDimY));
+  }
+  for (std::uint32_t by = 0; by < kBrickDimY; ++by)
+    for (std::uint32_t bx = 0; bx < kBrickDimX; ++bx)
+      if (map.grid().column_levels(static_cast<std::int32_t>(bx), static_cast<std::int32_t>(by)) !=
+          want_levels[bx + kBrickDimX * by])
+        ++diff;
   return diff;
 }
 

@@ -52,5 +52,18 @@ TEST(VoxelBits, HighestBitOfEveryByte) {
   }
 }
 
+TEST(VoxelBits, BrickLevelMaskWrapsTheTorusLevels) {
+  // Against a plain loop over the levels, with ranges across 0 and across the
+  // 32-level period, empty ranges and ranges of a full period or more.
+  for (std::int32_t lo = -70; lo <= 70; ++lo) {
+    for (std::int32_t len = -2; len <= 40; ++len) {
+      const std::int32_t hi = lo + len - 1;
+      std::uint32_t want = 0;
+      for (std::int32_t l = lo; l <= hi; ++l) want |= 1u << (static_cast<std::uint32_t>(l) & 31u);
+      ASSERT_EQ(brick_level_mask(lo, hi), want) << "levels " << lo << ".." << hi;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace skyray
