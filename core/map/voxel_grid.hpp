@@ -243,13 +243,9 @@ class VoxelGrid {
   std::uint32_t column_levels_[kBrickDimX * kBrickDimY] = {};
   void brick_cell_filled(const VoxelKey& k) { column_levels_[column_index(k)] |= level_bit(k); }
   void brick_cell_emptied(const VoxelKey& k) { column_levels_[column_index(k)] &= ~level_bit(k); }
-  static std::uint32_t column_index(const VoxelKey& k) {
-    return (static_cast<std::uint32_t>(k.x >> kBrickShift) & (kBrickDimX - 1)) +
-           kBrickDimX * (static_cast<std::uint32_t>(k.y >> kBrickShift) & (kBrickDimY - 1));
-  }
-  static std::uint32_t level_bit(const VoxelKey& k) {
-    return 1u << (static_cast<std::uint32_t>(k.z >> kBrickShift) & (kBrickDimZ - 1));
-  }
+  // The torus cell's column and level, from brick_index() (x fastest, z slowest).
+  static std::uint32_t column_index(const VoxelKey& k) { return brick_index(k) % (kBrickDimX * kBrickDimY); }
+  static std::uint32_t level_bit(const VoxelKey& k) { return 1u << (brick_index(k) / (kBrickDimX * kBrickDimY)); }
   std::int32_t top_level_ = -1;
   VoxelGridStats stats_;
 };

@@ -87,6 +87,26 @@ TEST(MarchReference, FastMarchEqualsTableReadEveryStep) {
   EXPECT_GT(cases - blocked - likely, cases / 10);
 }
 
+/// Fixed-step march at 0.5 m voxels and steps from 0.5 m, 2x2x2 blocks, N_thres 2.
+MapParams half_metre_steps(bool unobserved) {
+  MapParams p;
+  p.voxel_size_m = 0.5;
+  p.step_m = 0.5;
+  p.start_offset_m = 0.5;
+  p.neighbourhood = Neighbourhood::k2x2x2;
+  p.count_threshold = 2;
+  p.unobserved_outcome = unobserved;
+  return p;
+}
+
+/// Outcome, distance, count and blocking point of the fast march equal the reference's.
+void expect_same_answer(const MarchResult& got, const MarchResult& want) {
+  EXPECT_EQ(got.outcome, want.outcome);
+  EXPECT_EQ(got.distance_m, want.distance_m);
+  EXPECT_EQ(got.blocking_count, want.blocking_count);
+  EXPECT_LT((got.blocking_point_m - want.blocking_point_m).norm(), 1e-9);
+}
+
 // An empty-brick skip must stop before a step whose block already reaches into
 // the next brick. Here the ray leaves the box of "blocks inside brick 0" exactly
 // at step 6 (x = 3.75 m = 7.5 voxels: block base 7 spans voxels 7 and 8), and
@@ -94,12 +114,7 @@ TEST(MarchReference, FastMarchEqualsTableReadEveryStep) {
 // The box exit computed exactly lands on step 6 itself, so the skip has to test
 // the step it lands on (random rays almost never hit a face exactly).
 TEST(MarchReference, EmptyBrickSkipStopsBeforeAStepOnTheBrickFace) {
-  MapParams p;
-  p.voxel_size_m = 0.5;
-  p.step_m = 0.5;
-  p.start_offset_m = 0.5;
-  p.neighbourhood = Neighbourhood::k2x2x2;
-  p.count_threshold = 2;
+  const MapParams p = half_metre_steps(/*unobserved=*/true);
   Fx fx{p};
   ASSERT_EQ(fx.status, Status::kOk);
   const std::vector<Eigen::Vector3d> wall{
@@ -112,10 +127,7 @@ TEST(MarchReference, EmptyBrickSkipStopsBeforeAStepOnTheBrickFace) {
   ASSERT_EQ(want.outcome, RayOutcome::kNlos);
   ASSERT_EQ(want.distance_m, 3.5);
   const MarchResult got = RayMarcher(fx.map, p).march(o, u);
-  EXPECT_EQ(got.outcome, want.outcome);
-  EXPECT_EQ(got.distance_m, want.distance_m);
-  EXPECT_EQ(got.blocking_count, want.blocking_count);
-  EXPECT_LT((got.blocking_point_m - want.blocking_point_m).norm(), 1e-9);
+  expect_same_answer(got, want);
 }
 
 TEST(MarchReference, BlocksAcrossEmptyBrickFacesAreSkippedToo) {
@@ -124,13 +136,7 @@ TEST(MarchReference, BlocksAcrossEmptyBrickFacesAreSkippedToo) {
   // only blocks inside one empty brick evaluated every step of such a ray (about
   // 180 to the wall at 90 m); the skip over the empty bricks a block touches crosses
   // each brick pair at once. The answer must stay the reference's.
-  MapParams p;
-  p.voxel_size_m = 0.5;
-  p.step_m = 0.5;
-  p.start_offset_m = 0.5;
-  p.neighbourhood = Neighbourhood::k2x2x2;
-  p.count_threshold = 2;
-  p.unobserved_outcome = false;
+  const MapParams p = half_metre_steps(/*unobserved=*/false);
   Fx fx{p};
   ASSERT_EQ(fx.status, Status::kOk);
   std::vector<Eigen::Vector3d> wall;
@@ -143,10 +149,7 @@ TEST(MarchReference, BlocksAcrossEmptyBrickFacesAreSkippedToo) {
   ASSERT_EQ(want.outcome, RayOutcome::kNlos);
   std::vector<std::uint16_t> got_profile(600, 0xFFFF);
   const MarchResult got = RayMarcher(fx.map, p).march(o, u, Span<std::uint16_t>(got_profile.data(), got_profile.size()));
-  EXPECT_EQ(got.outcome, want.outcome);
-  EXPECT_EQ(got.distance_m, want.distance_m);
-  EXPECT_EQ(got.blocking_count, want.blocking_count);
-  EXPECT_LT((got.blocking_point_m - want.blocking_point_m).norm(), 1e-9);
+  expect_same_answer(got, want);
   ASSERT_EQ(got.profile_size, want_profile.size());
   for (std::size_t i = 0; i < want_profile.size(); ++i) ASSERT_EQ(got_profile[i], want_profile[i]) << "step " << i;
   EXPECT_LT(got.steps, 60u);  // about one per 4 m brick pair crossed, plus the wall's brick
@@ -160,13 +163,7 @@ TEST(MarchReference, RaysGrazingABrickFaceMatchTheReference) {
   // right at a wall band just above it (voxel z 8): every answer must be the
   // reference's. Without the re-check the second kind fails (a step a margin
   // before the estimate still rounds onto the face, and its block was skipped).
-  MapParams p;
-  p.voxel_size_m = 0.5;
-  p.step_m = 0.5;
-  p.start_offset_m = 0.5;
-  p.neighbourhood = Neighbourhood::k2x2x2;
-  p.count_threshold = 2;
-  p.unobserved_outcome = false;
+  const MapParams p = half_metre_steps(/*unobserved=*/false);
   Fx fx{p};
   ASSERT_EQ(fx.status, Status::kOk);
   std::vector<Eigen::Vector3d> wall;
