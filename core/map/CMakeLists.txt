@@ -4,6 +4,7 @@ add_library(skyray_map STATIC
   frame_ring.cpp
   frame_scratch.cpp
   sliding_window_map.cpp
+  sweep_motion.cpp
   ray_marcher.cpp
   ray_frame.cpp
   plane_fit.cpp

@@ -1,11 +1,14 @@
 // What the map is fed per LiDAR frame: the returns in the sensor frame, the
 // beams without a return (free space up to the maximum range, used only for
-// carving), and the pose of the sensor in the odometry/map frame.
+// carving), the pose of the sensor in the odometry/map frame at the sweep's
+// start and, optionally, each return's firing time and the sensor's motion
+// over the sweep, for motion compensation (core/map/sweep_motion.hpp).
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include "core/common/span.hpp"
+#include "core/map/sweep_motion.hpp"
 
 namespace skyray {
 
@@ -18,6 +21,10 @@ struct LidarFrameInput {
   Span<const LidarPoint> no_return_dirs;  ///< beam directions (any length > 0) without a return
   Eigen::Quaterniond q_map_lidar = Eigen::Quaterniond::Identity();  ///< rotation L -> map
   Eigen::Vector3d t_map_lidar_m = Eigen::Vector3d::Zero();          ///< L origin in the map frame [m]
+  /// Per return, seconds after the sweep start (the pose above); empty = a
+  /// rigid sweep. Non-empty: one per point, else the frame is refused.
+  Span<const float> point_time_s;
+  SweepMotion motion;  ///< used with point_time_s; must be sweep_motion_plausible()
 };
 
 /// A point in the map frame as centimetre offsets from its frame's sensor

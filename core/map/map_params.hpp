@@ -49,6 +49,12 @@ struct MapParams {
   double downsample_m = 0.0;        ///< per-frame voxel filter edge; 0 = off [m]
   double max_pose_jump_m = 50.0;    ///< larger jump between frames clears the window [m]
   double quat_norm_tolerance = 1e-2;  ///< | |q| - 1 | up to this is renormalised, above: frame rejected
+  /// Motion compensation (core/map/sweep_motion.hpp): with per-return firing
+  /// times in the frame, each return is moved into the sweep start's frame
+  /// before it is stored and before its carving beam is cast. Off = rigid
+  /// sweeps, for comparison (docs/map.md "Motion compensation").
+  bool motion_compensation = true;
+  double max_point_time_s = 0.25;   ///< |firing time| above this (or NaN) drops the return (bad_time) [s]
   // --- ray march (Alg. 2) ----------------------------------------------------
   MarchMode march_mode = MarchMode::kFixedStep;
   double step_m = 0.5;              ///< Delta d_pix [m]

@@ -103,6 +103,35 @@ SKYRAY_ALWAYS_INLINE PackedPoint pack_point(const Eigen::Matrix3d& r, double x, 
   return PackedPoint{to_cm16(rel.x()), to_cm16(rel.y()), to_cm16(rel.z())};
 }
 
+/// Motion compensation of a frame's returns (sweep_motion.hpp): off for a
+/// rigid sweep (no firing times, or MapParams::motion_compensation false).
+struct FrameDeskew {
+  const float* times = nullptr;
+  double max_abs_s = 0.0;
+  SweepDeskew deskew;
+  FrameDeskew(const LidarFrameInput& in, const MapParams& p)
+      : times(p.motion_compensation && !in.point_time_s.empty() ? in.point_time_s.data() : nullptr),
+        max_abs_s(p.max_point_time_s),
+        deskew(in.motion) {}
+  bool on() const { return times != nullptr; }
+  /// Firing time of return i, false when unusable (NaN, or beyond the bound
+  /// that keeps a moved return inside the packable range).
+  bool time_of(std::size_t i, double* dt_s) const {
+    const double dt = times[i];
+    *dt_s = dt;
+    return std::fabs(dt) <= max_abs_s;  // false for NaN
+  }
+};
+
+/// Why a frame's timing cannot be used, or nullptr (the frame is refused then:
+/// a silently rigid sweep would hide the input fault).
+const char* frame_timing_problem(const LidarFrameInput& in, const MapParams& p) {
+  if (!p.motion_compensation || in.point_time_s.empty()) return nullptr;
+  if (in.point_time_s.size() != in.points.size()) return "point_time_s must have one time per point";
+  if (!sweep_motion_plausible(in.motion)) return "sweep motion not finite or beyond a road vehicle's";
+  return nullptr;
+}
+
 }  // namespace
 
 const char* map_params_problem(const MapParams& p) {
@@ -121,6 +150,7 @@ const char* map_params_problem(const MapParams& p) {
   if (!(p.unobserved_min_distance_m >= 0.0 && p.unobserved_min_distance_m <= 1000.0)) {
     return "map.unobserved_min_distance_m must be in [0, 1000] m";
   }
+  if (!(p.max_point_time_s > 0.0 && p.max_point_time_s <= 1.0)) return "map.max_point_time_s must be in (0, 1] s";
   return nullptr;
 }
 
@@ -162,12 +192,24 @@ VoxelKey SlidingWindowMap::key_of(const Eigen::Vector3d& p) const {
 std::uint32_t SlidingWindowMap::filter_points(const LidarFrameInput& in, Span<PackedPoint> out) const {
   Eigen::Matrix3d r;
   if (!usable_rotation(in.q_map_lidar, params_.quat_norm_tolerance, &r)) return 0;
+  if (frame_timing_problem(in, params_) != nullptr) return 0;
   const PointFilter keep(params_);
+  const FrameDeskew dsk(in, params_);
   std::uint32_t n = 0;
-  for (const LidarPoint& lp : in.points) {
+  for (std::size_t i = 0; i < in.points.size(); ++i) {
     if (n >= out.size()) break;
+    const LidarPoint& lp = in.points[i];
     const double x = lp.x_m, y = lp.y_m, z = lp.z_m;
-    if (keep(x, y, z) == PointVerdict::kKeep) out[n++] = pack_point(r, x, y, z);
+    if (keep(x, y, z) != PointVerdict::kKeep) continue;
+    if (!dsk.on()) {
+      out[n++] = pack_point(r, x, y, z);
+      continue;
+    }
+    double dt = 0.0;
+    if (!dsk.time_of(i, &dt)) continue;
+    const Eigen::Vector3d p = dsk.deskew.point(Eigen::Vector3d(x, y, z), dt);
+    if (p.squaredNorm() > keep.max_r2) continue;
+    out[n++] = pack_point(r, p.x(), p.y(), p.z());
   }
   return n;
 }
@@ -195,7 +237,7 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
   // inside the packable key range that no point of the frame can leave it.
   const double key_limit_m = (kVoxelIndexLimit - 2) * params_.voxel_size_m - params_.max_range_m;
   if (!finite3(t.x(), t.y(), t.z()) || !usable_rotation(in.q_map_lidar, params_.quat_norm_tolerance, &r) ||
-      t.cwiseAbs().maxCoeff() > key_limit_m) {
+      t.cwiseAbs().maxCoeff() > key_limit_m || frame_timing_problem(in, params_) != nullptr) {
     rep.status = Status::kInvalidArgument;
     ++stats_.frames_rejected;
     return rep;
@@ -231,9 +273,12 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
   const double fov_tan_max = fov_mark ? max_beam_tan(in) : -1e300;
   const Eigen::Vector3d raise_s = r.transpose().col(2) * (params_.fov_top_margin_voxels * params_.voxel_size_m);
 
-  // Pass 1: filter, rotate, pack and group by voxel.
+  // Pass 1: filter (in L as the return was measured), de-skew, rotate, pack and group by voxel.
+  const FrameDeskew dsk(in, params_);
+  rep.motion_compensated = dsk.on();
   std::uint32_t n_kept = 0;
-  for (const LidarPoint& lp : in.points) {
+  for (std::size_t i = 0; i < in.points.size(); ++i) {
+    const LidarPoint& lp = in.points[i];
     const double x = lp.x_m, y = lp.y_m, z = lp.z_m;
     switch (keep(x, y, z)) {
       case PointVerdict::kKeep: break;
@@ -242,7 +287,18 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
       case PointVerdict::kEgo: ++rep.ego; continue;
       case PointVerdict::kGround: ++rep.ground; continue;
     }
-    const PackedPoint pp = pack_point(r, x, y, z);
+    PackedPoint pp;
+    if (!dsk.on()) {
+      pp = pack_point(r, x, y, z);
+    } else {
+      double dt = 0.0;
+      if (!dsk.time_of(i, &dt)) { ++rep.bad_time; continue; }
+      const Eigen::Vector3d p = dsk.deskew.point(Eigen::Vector3d(x, y, z), dt);
+      // Moved past max_range (at most |v| max_point_time_s): out of range, which
+      // also keeps the cm packing inside int16.
+      if (p.squaredNorm() > keep.max_r2) { ++rep.out_of_range; continue; }
+      pp = pack_point(r, p.x(), p.y(), p.z());
+    }
     if (has_downsample_) {
       const Eigen::Vector3d p = unpack(rec, pp);
       const VoxelKey dk{voxel_index(p.x(), ds_inv), voxel_index(p.y(), ds_inv), voxel_index(p.z(), ds_inv)};
@@ -407,7 +463,8 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
 
 void SlidingWindowMap::carve_frame(const LidarFrameInput& in, std::uint32_t seq, InsertReport* rep) {
   Eigen::Matrix3d r;
-  if (!usable_rotation(in.q_map_lidar, params_.quat_norm_tolerance, &r)) return;
+  if (!usable_rotation(in.q_map_lidar, params_.quat_norm_tolerance, &r) || frame_timing_problem(in, params_) != nullptr)
+    return;
   const Eigen::Vector3d& t = in.t_map_lidar_m;
   // Only this call's marks may be skipped: nothing adds or removes voxels while it runs.
   marked_tops_.clear();
@@ -420,6 +477,7 @@ void SlidingWindowMap::carve_frame(const LidarFrameInput& in, std::uint32_t seq,
   // A different phase each frame: over a few frames the subsample covers every
   // beam direction instead of the same sparse fan (coverage matters more than count).
   const std::size_t phase = stride > 1 ? (std::size_t{seq} * 7919u) % stride : 0u;
+  const FrameDeskew dsk(in, params_);
   for (std::size_t i = phase; i < in.points.size(); i += stride) {
     const LidarPoint& lp = in.points[i];
     const Eigen::Vector3d d(lp.x_m, lp.y_m, lp.z_m);
@@ -428,7 +486,15 @@ void SlidingWindowMap::carve_frame(const LidarFrameInput& in, std::uint32_t seq,
     if (!(range > params_.min_range_m) || range > params_.max_range_m) continue;
     const double len = std::fmin(range - params_.carve_margin_m, params_.carve_max_range_m);
     if (len <= 0.0) continue;
-    visits += carve_beam(t, r * (d / range), len, seq);
+    if (!dsk.on()) {
+      visits += carve_beam(t, r * (d / range), len, seq);
+    } else {
+      // The beam as it was fired: from where the sensor was, along its direction then.
+      double dt = 0.0;
+      if (!dsk.time_of(i, &dt)) continue;
+      const Eigen::Vector3d u = dsk.deskew.rotate(d, dt);
+      visits += carve_beam(t + r * dsk.deskew.origin(dt), r * (u / u.norm()), len, seq);
+    }
     ++beams;
   }
   for (std::size_t i = phase; i < in.no_return_dirs.size(); i += stride) {

@@ -55,6 +55,7 @@ struct InsertReport {
   std::uint32_t stored_points = 0;  ///< points the grid took from this frame
   std::uint32_t stored_voxels = 0;  ///< voxel records the frame's slot holds
   std::uint32_t nonfinite = 0;
+  std::uint32_t bad_time = 0;  ///< firing time NaN or beyond max_point_time_s (motion-compensated frames)
   std::uint32_t out_of_range = 0;
   std::uint32_t ego = 0;
   std::uint32_t ground = 0;
@@ -63,6 +64,7 @@ struct InsertReport {
   std::uint32_t refused_by_grid = 0;  ///< grid full policy
   std::uint32_t evicted_frames = 0;
   bool window_reset = false;          ///< pose jumped > max_pose_jump_m: window cleared first
+  bool motion_compensated = false;    ///< returns de-skewed with their firing times (else a rigid sweep)
   std::uint32_t carved_beams = 0;
   std::uint64_t carve_voxel_visits = 0;
   std::uint32_t retired_transient = 0;  ///< voxels retired as transient returns (MapParams::transient_removal)

@@ -44,7 +44,37 @@ void NlosPipeline::set_tracks(Span<const TimedPose> odometry, Span<const TimedPo
   // forward, so the result does not depend on them (only the walk length).
 }
 
-InsertReport NlosPipeline::insert_frame(double t_s, Span<const LidarPoint> points, double* extrapolated_s) {
+bool NlosPipeline::sweep_motion_for(const InterpolatedPose& start, double t_s, Span<const float> point_time_s,
+                                    SweepMotion* m) const {
+  // The sweep's span: its latest usable firing time (0.1 s for a 10 Hz Velodyne).
+  double span_s = 0.0;
+  for (const float dt : point_time_s)
+    if (std::fabs(dt) <= params_.map.max_point_time_s && dt > span_s) span_s = dt;
+  if (span_s < 1e-3) return false;
+  // The odometry's motion over the sweep, or (at the track's end, as online)
+  // over the same span just before it: constant over one sweep either way.
+  std::size_t hint = odo_hint_;
+  const InterpolatedPose end = interpolate_pose(sensors_.odometry, t_s + span_s, &hint);
+  const Eigen::Matrix3d r0 = start.q.normalized().toRotationMatrix();
+  if (end.status == Status::kOk && end.extrapolated_s == 0.0) {
+    *m = sweep_motion_between(r0, start.t_m, end.q.normalized().toRotationMatrix(), end.t_m, span_s);
+  } else {
+    hint = odo_hint_;
+    const InterpolatedPose before = interpolate_pose(sensors_.odometry, t_s - span_s, &hint);
+    if (before.status != Status::kOk || before.extrapolated_s != 0.0) return false;
+    const SweepMotion prev =
+        sweep_motion_between(before.q.normalized().toRotationMatrix(), before.t_m, r0, start.t_m, span_s);
+    // That motion is in L at t_s - span; in L at t_s the same rates, rotated once more.
+    const Eigen::Matrix3d r_prev_now = before.q.normalized().toRotationMatrix().transpose() * r0;
+    m->omega_rad_s = r_prev_now.transpose() * prev.omega_rad_s;
+    m->velocity_m_s = r_prev_now.transpose() * prev.velocity_m_s;
+  }
+  // A pose glitch is not a motion: the sweep stays rigid (the report says so).
+  return sweep_motion_plausible(*m);
+}
+
+InsertReport NlosPipeline::insert_frame(double t_s, Span<const LidarPoint> points, double* extrapolated_s,
+                                        Span<const float> point_time_s) {
   const InterpolatedPose pose = interpolate_pose(sensors_.odometry, t_s, &odo_hint_);
   if (extrapolated_s != nullptr) *extrapolated_s = pose.extrapolated_s;
   // A sweep placed with a pose guessed across an odometry gap would sit in the
@@ -58,6 +88,14 @@ InsertReport NlosPipeline::insert_frame(double t_s, Span<const LidarPoint> point
   in.points = points;
   in.q_map_lidar = pose.q;
   in.t_map_lidar_m = pose.t_m;
+  if (!point_time_s.empty() && params_.map.motion_compensation) {
+    // A count mismatch goes to the map, which refuses the frame (an input fault, not a rigid sweep).
+    SweepMotion m;
+    if (point_time_s.size() != points.size() || sweep_motion_for(pose, t_s, point_time_s, &m)) {
+      in.point_time_s = point_time_s;
+      in.motion = m;
+    }
+  }
   const InsertReport r = map_.insert_frame(in);
   if (r.status == Status::kOk || r.status == Status::kCapacityExceeded) {
     // The map's age is that of its newest sweep (frames arrive in time order).

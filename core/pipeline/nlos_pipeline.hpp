@@ -98,17 +98,24 @@ class NlosPipeline {
   const PipelineParams& params() const { return params_; }
   const SlidingWindowMap& map() const { return map_; }
 
-  /// One LiDAR sweep taken at t_s (points in L). Its pose is interpolated from
+  /// One LiDAR sweep started at t_s (points in L). Its pose is interpolated from
   /// the odometry track; extrapolated_s (may be null) reports the distance outside it.
   /// A sweep farther than max_extrapolation_s from every pose sample is not
-  /// inserted (status kNotFound).
-  InsertReport insert_frame(double t_s, Span<const LidarPoint> points, double* extrapolated_s = nullptr);
+  /// inserted (status kNotFound). point_time_s (empty, or one per point: firing
+  /// time after t_s) de-skews the sweep with the odometry's motion over it
+  /// (sweep_motion_for); InsertReport::motion_compensated says whether it was.
+  InsertReport insert_frame(double t_s, Span<const LidarPoint> points, double* extrapolated_s = nullptr,
+                            Span<const float> point_time_s = Span<const float>());
 
   /// Classifies the epoch's satellites and solves the four methods. `oracle`
   /// is empty or has epoch.n labels; known labels replace the map's decision.
   Status process_epoch(const ObsEpoch& epoch, const NavView& nav, Span<const OracleLabel> oracle, EpochOutput* out);
 
  private:
+  /// The odometry's motion of L over the sweep started at t_s from `start`
+  /// (the pose there); false when it cannot be known or is implausible.
+  bool sweep_motion_for(const InterpolatedPose& start, double t_s, Span<const float> point_time_s,
+                        SweepMotion* m) const;
   void classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx_ecef_m, Span<const OracleLabel> oracle,
                 EpochOutput* out);
   void validate_corrections(const ObsEpoch& epoch, const NavView& nav, bool labels_given, EpochOutput* out);

@@ -8,6 +8,7 @@
 
 #include "core/common/span.hpp"
 #include "core/map/lidar_frame.hpp"
+#include "core/map/sweep_motion.hpp"
 
 namespace skyray {
 
@@ -32,15 +33,9 @@ class FrameDownsampler {
   std::uint32_t stamp_ = 0;
 };
 
-/// Constant motion over the sweep, in the LiDAR frame at the sweep's start:
-/// angular rate (from the AHRS) and linear velocity (constant-velocity model).
-struct SweepMotion {
-  Eigen::Vector3d omega_rad_s = Eigen::Vector3d::Zero();
-  Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();
-};
-
 /// Point fired dt_s after the sweep start, expressed in the LiDAR frame at the
-/// start: p0 = Exp(omega dt) p + v dt.
+/// start: p0 = Exp(omega dt) p + v dt, exactly (Rodrigues). The registration's
+/// motion: angular rate from the AHRS, constant-velocity translation.
 Eigen::Vector3d deskew_point(const LidarPoint& p, double dt_s, const SweepMotion& m);
 
 }  // namespace skyray

@@ -45,8 +45,8 @@ void LidarAidedEngine::add_odometry(const TimedPose& pose_map_lidar) {
   if (odometry_.push(pose_map_lidar)) update_tracks();
 }
 
-InsertReport LidarAidedEngine::add_frame(double t_s, Span<const LidarPoint> points) {
-  const InsertReport r = pipeline_.insert_frame(t_s, points);
+InsertReport LidarAidedEngine::add_frame(double t_s, Span<const LidarPoint> points, Span<const float> point_time_s) {
+  const InsertReport r = pipeline_.insert_frame(t_s, points, nullptr, point_time_s);
   if (r.status == Status::kOk || r.status == Status::kCapacityExceeded) ++stats_.frames;
   else ++stats_.frames_rejected;
   return r;

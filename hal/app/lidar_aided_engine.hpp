@@ -50,8 +50,9 @@ class LidarAidedEngine {
 
   void add_attitude(const TimedPose& q_enu_body);
   void add_odometry(const TimedPose& pose_map_lidar);
-  /// One LiDAR sweep whose first firing is at t_s (GPST), points in L.
-  InsertReport add_frame(double t_s, Span<const LidarPoint> points);
+  /// One LiDAR sweep whose first firing is at t_s (GPST), points in L, and
+  /// (empty, or one per point) their firing times after t_s for motion compensation.
+  InsertReport add_frame(double t_s, Span<const LidarPoint> points, Span<const float> point_time_s = Span<const float>());
 
   bool has_epoch() const { return held_; }
   double held_epoch_time_s() const { return epoch_.time.to_seconds(); }

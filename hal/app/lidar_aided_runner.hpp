@@ -124,7 +124,8 @@ class LidarAidedRunner {
       case 2: {
         if (lidar_.frame_size() > limit_) ++stats_.frames_truncated;
         const std::size_t n = lidar_.copy_frame(points_, limit_);
-        engine_.add_frame(frame_t_, Span<const LidarPoint>(points_, n));
+        lidar_.copy_frame_times(times_, limit_);
+        engine_.add_frame(frame_t_, Span<const LidarPoint>(points_, n), Span<const float>(times_, n));
         frame_held_ = false;
         ++stats_.frames;
         break;
@@ -243,6 +244,7 @@ class LidarAidedRunner {
   XsensAttitudeSample att_sample_;
   TimedPose odo_pose_;
   LidarPoint points_[RevolutionCapacity];
+  float times_[RevolutionCapacity];  // their firing times (motion compensation)
   LidarAidedRunnerStats stats_;
 };
 

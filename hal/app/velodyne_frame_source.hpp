@@ -130,6 +130,13 @@ class VelodyneFrameSource {
     for (std::size_t i = 0; i < n; ++i) out[i] = LidarPoint{p[i].x_m, p[i].y_m, p[i].z_m};
     return n;
   }
+  /// Their firing times after frame_time_gpst_s() (seconds, same order), for motion compensation.
+  std::size_t copy_frame_times(float* out, std::size_t capacity) const {
+    const std::size_t n = frame_size() < capacity ? frame_size() : capacity;
+    const VelodynePoint* p = assembler_.frame();
+    for (std::size_t i = 0; i < n; ++i) out[i] = p[i].time_s;
+    return n;
+  }
   const VelodyneFrameSourceStats& stats() const { return stats_; }
 
  private:

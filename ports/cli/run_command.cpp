@@ -134,6 +134,15 @@ int run_run(int argc, char** argv) {
   if (s.epochs_track_gap > 0)
     std::fprintf(stderr, "skyray run: warning: %d epochs not classified: attitude or pose more than %.2f s from any sample\n",
                  s.epochs_track_gap, opt.params.max_extrapolation_s);
+  std::fprintf(stderr, "skyray run: %d of %d frames motion-compensated with their firing times%s\n",
+               s.frames_motion_compensated, s.frames_inserted,
+               s.frames_motion_compensated < s.frames_inserted ? " (the rest rigid: no times in the input, or no odometry motion)" : "");
+  if (s.frames_refused > 0)
+    std::fprintf(stderr, "skyray run: warning: %d LiDAR frames refused by the map (pose or firing times unusable)\n",
+                 s.frames_refused);
+  if (s.points_bad_time > 0)
+    std::fprintf(stderr, "skyray run: warning: %lld LiDAR returns dropped: firing time NaN or beyond %.2f s\n",
+                 s.points_bad_time, opt.params.map.max_point_time_s);
   if (s.frames_without_pose > 0)
     std::fprintf(stderr, "skyray run: warning: %d LiDAR frames not inserted: more than %.2f s from any odometry pose\n",
                  s.frames_without_pose, opt.params.max_extrapolation_s);

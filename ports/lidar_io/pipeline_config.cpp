@@ -111,6 +111,8 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
         else if (k == "transient_max_range_m") ok = get(x, name, k, &m.transient_max_range_m, err);
         else if (k == "azimuth_res_deg") ok = get(x, name, k, &m.azimuth_res_deg, err);
         else if (k == "carving") ok = get(x, name, k, &m.carving, err);
+        else if (k == "motion_compensation") ok = get(x, name, k, &m.motion_compensation, err);
+        else if (k == "max_point_time_s") ok = get(x, name, k, &m.max_point_time_s, err);
         else if (k == "unobserved_outcome") ok = get(x, name, k, &m.unobserved_outcome, err);
         else if (k == "require_facing") ok = get(x, name, k, &m.require_facing, err);
         else if (k == "reflector_rule" || k == "delay_model") {

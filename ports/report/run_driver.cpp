@@ -193,6 +193,7 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
   auto epoch = std::make_unique<ObsEpoch>();
   auto out = std::make_unique<EpochOutput>();
   std::vector<LidarPoint> points;
+  std::vector<float> point_times;  // firing times, where the input has them (motion compensation)
   std::vector<OracleLabel> labels(kMaxObsPerEpoch);
   std::size_t oracle_cursor = 0;
   const NavView view = nav.view();
@@ -214,16 +215,24 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
     // epoch, and must join the same epoch in both forms of the dataset.
     double frame_t = 0.0;
     while (lidar.peek(&frame_t) && frame_t - opt.lidar_time_offset_s <= t + kFrameEpochSlack_s) {
-      if (!lidar.next(&frame_t, &points, &pe)) return fail_with(err, pe);
+      if (!lidar.next(&frame_t, &points, &pe, &point_times)) return fail_with(err, pe);
       if (!spans[0].set) spans[0].first_s = frame_t;
       spans[0].set = true;
       spans[0].last_s = frame_t;
       frame_t -= opt.lidar_time_offset_s;
       double extrap = 0.0;
       const InsertReport r =
-          pipeline->insert_frame(frame_t, Span<const LidarPoint>(points.data(), points.size()), &extrap);
-      if (r.status == Status::kOk || r.status == Status::kCapacityExceeded) ++summary->frames_inserted;
-      else if (r.status == Status::kNotFound) ++summary->frames_without_pose;
+          pipeline->insert_frame(frame_t, Span<const LidarPoint>(points.data(), points.size()), &extrap,
+                                 Span<const float>(point_times.data(), point_times.size()));
+      if (r.status == Status::kOk || r.status == Status::kCapacityExceeded) {
+        ++summary->frames_inserted;
+        if (r.motion_compensated) ++summary->frames_motion_compensated;
+        summary->points_bad_time += r.bad_time;
+      } else if (r.status == Status::kNotFound) {
+        ++summary->frames_without_pose;
+      } else {
+        ++summary->frames_refused;
+      }
       const VoxelGrid& grid = pipeline->map().grid();
       summary->peak_voxels = std::max(summary->peak_voxels, grid.stats().occupied_voxels);
       summary->peak_bricks = std::max(summary->peak_bricks, grid.occupied_bricks());

@@ -45,6 +45,9 @@ struct RunSummary {
   int epochs_map_stale = 0, epochs_track_gap = 0, epochs_few_sats = 0;
   long long no_ephemeris = 0;  ///< satellite-epochs without an ephemeris
   int frames_without_pose = 0;  ///< sweeps refused: farther than max_extrapolation_s from any odometry pose
+  int frames_refused = 0;       ///< sweeps the map refused (bad pose, firing times not one per point)
+  int frames_motion_compensated = 0;  ///< inserted sweeps de-skewed with their firing times
+  long long points_bad_time = 0;      ///< returns dropped for a NaN or out-of-range firing time
   double seconds = 0.0;
   std::size_t map_bytes = 0;
   /// Map capacity use: points dropped because a frame slot or the grid was full

@@ -56,7 +56,7 @@ bool LidarInput::peek(double* t_s) {
 
 bool LidarInput::next(double* t_s, std::vector<LidarPoint>* points, ParseError* err, std::vector<float>* times) {
   if (times != nullptr) times->clear();
-  if (capture_) return capture_->next(t_s, points);
+  if (capture_) return capture_->next(t_s, points, times);
   if (next_ >= frames_.size()) return false;
   *t_s = frames_[next_].t_s;
   return read_point_file(frames_[next_++].path, points, err, times);

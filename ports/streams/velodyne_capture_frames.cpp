@@ -16,6 +16,7 @@ struct VelodyneCaptureFrameReader::Impl {
   bool have_pending = false;
   double pending_t_s = 0.0;
   std::vector<LidarPoint> pending;
+  std::vector<float> pending_times;  // firing time of each pending point after pending_t_s
   std::uint32_t wrong_size = 0;
   std::uint64_t first_bad_offset = 0;
   Status first_bad_status = Status::kOk;
@@ -29,6 +30,8 @@ struct VelodyneCaptureFrameReader::Impl {
   void take_frame() {
     pending.resize(source->frame_size());
     source->copy_frame(pending.data(), pending.size());
+    pending_times.resize(source->frame_size());
+    source->copy_frame_times(pending_times.data(), pending_times.size());
     pending_t_s = source->frame_time_gpst_s();
     have_pending = true;
   }
@@ -134,10 +137,11 @@ bool VelodyneCaptureFrameReader::peek(double* t_s) {
   return true;
 }
 
-bool VelodyneCaptureFrameReader::next(double* t_s, std::vector<LidarPoint>* points) {
+bool VelodyneCaptureFrameReader::next(double* t_s, std::vector<LidarPoint>* points, std::vector<float>* times) {
   if (!impl_ || !fill()) return false;
   *t_s = impl_->pending_t_s;
   points->swap(impl_->pending);
+  if (times != nullptr) times->swap(impl_->pending_times);
   impl_->have_pending = false;
   return true;
 }

@@ -33,8 +33,9 @@ class VelodyneCaptureFrameReader {
   ~VelodyneCaptureFrameReader();
   /// model: "HDL-32E" or "VLP-16" (dataset.yaml lidar.model).
   bool open(const std::string& path, const std::string& model, ParseError* err);
-  /// The next frame: its GPST time and points (frame L). False at the end.
-  bool next(double* t_s, std::vector<LidarPoint>* points);
+  /// The next frame: its GPST time, points (frame L) and, when times is not
+  /// null, each point's firing time after *t_s. False at the end.
+  bool next(double* t_s, std::vector<LidarPoint>* points, std::vector<float>* times = nullptr);
   /// Time of the frame next() would return, without consuming it.
   bool peek(double* t_s);
   const std::vector<std::string>& warnings() const { return warnings_; }

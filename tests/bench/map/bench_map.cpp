@@ -258,6 +258,36 @@ void BM_Grid_InsertEvict(benchmark::State& st) {
 }
 BENCHMARK(BM_Grid_InsertEvict)->Iterations(60)->Unit(benchmark::kMillisecond);
 
+/// The insert's per-point pass (filters, rotation, cm packing: filter_points)
+/// over one frame, rigid and motion-compensated (firing times spread over
+/// 0.1 s, a 0.3 rad/s turn at 8 m/s): their in-run ratio is what motion
+/// compensation adds per point (docs/map.md "Motion compensation").
+void grid_filter_pass(benchmark::State& st, bool timed) {
+  World& w = world();
+  const ScanFrame& f = w.frames[0];
+  std::vector<float> times(f.points.size());
+  for (std::size_t i = 0; i < times.size(); ++i)
+    times[i] = 0.1f * static_cast<float>(i) / static_cast<float>(times.size());
+  LidarFrameInput in = f.input();
+  if (timed) {
+    in.point_time_s = Span<const float>(times.data(), times.size());
+    in.motion.omega_rad_s = Eigen::Vector3d(0.0, 0.0, 0.3);
+    in.motion.velocity_m_s = Eigen::Vector3d(8.0, 0.0, 0.0);
+  }
+  std::vector<PackedPoint> out(kPointsPerFrame);
+  std::uint64_t kept = 0;
+  for (auto _ : st) {
+    kept += w.map.filter_points(in, Span<PackedPoint>(out.data(), out.size()));
+    benchmark::ClobberMemory();
+  }
+  st.counters["points_per_frame"] = static_cast<double>(f.points.size());
+  st.counters["kept_per_frame"] = static_cast<double>(kept) / static_cast<double>(st.iterations());
+}
+void BM_Grid_FilterPass_Rigid(benchmark::State& st) { grid_filter_pass(st, false); }
+void BM_Grid_FilterPass_Timed(benchmark::State& st) { grid_filter_pass(st, true); }
+BENCHMARK(BM_Grid_FilterPass_Rigid)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Grid_FilterPass_Timed)->Unit(benchmark::kMillisecond);
+
 void grid_los(benchmark::State& st, const MapParams& qp, const char* key) {
   World& w = world();
   RayMarcher m(w.map, qp);

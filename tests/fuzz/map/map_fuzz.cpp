@@ -37,6 +37,7 @@ class Bytes {
   Bytes(const std::uint8_t* d, std::size_t n) : d_(d), n_(n) {}
   bool empty() const { return i_ >= n_; }
   std::uint8_t u8() { return i_ < n_ ? d_[i_++] : 0; }
+  std::int8_t i8() { return static_cast<std::int8_t>(u8()); }
   std::int16_t i16() { return static_cast<std::int16_t>(static_cast<std::uint16_t>(u8() | (u8() << 8))); }
   /// Any bit pattern: NaN, inf, denormals and 1e38 included.
   float raw_float() {
@@ -58,6 +59,7 @@ double coord_m(Bytes* in, bool raw) { return raw ? double{in->raw_float()} : 0.0
 using Storage = skyray::StaticMapStorage<4, 96, 256, false, 64, 48>;
 Storage g_storage;  // static: allocated once, re-initialised per input
 LidarPoint g_points[200];
+float g_times[200];
 LidarPoint g_no_return[40];
 
 [[noreturn]] void fail() { __builtin_trap(); }
@@ -89,13 +91,15 @@ void check_books(const skyray::SlidingWindowMap& map) {
 
 void insert(skyray::SlidingWindowMap* map, Bytes* in) {
   const std::uint8_t mode = in->u8();
-  const bool raw_points = (mode & 1) != 0, raw_pose = (mode & 2) != 0;
+  const bool raw_points = (mode & 1) != 0, raw_pose = (mode & 2) != 0, timed = (mode & 4) != 0;
   const std::uint32_t n = in->u8() % 200u;   // up to twice the slot: truncation
   const std::uint32_t m = in->u8() % 40u;
   for (std::uint32_t i = 0; i < n; ++i) {
     g_points[i].x_m = static_cast<float>(coord_m(in, raw_points));
     g_points[i].y_m = static_cast<float>(coord_m(in, raw_points));
     g_points[i].z_m = static_cast<float>(coord_m(in, raw_points));
+    // Firing times: raw floats (NaN, huge), or -0.1..0.41 s (some past max_point_time_s).
+    if (timed) g_times[i] = raw_points ? in->raw_float() : 0.002f * static_cast<float>(in->u8()) - 0.1f;
   }
   for (std::uint32_t i = 0; i < m; ++i) {
     g_no_return[i].x_m = static_cast<float>(coord_m(in, raw_points));
@@ -115,6 +119,18 @@ void insert(skyray::SlidingWindowMap* map, Bytes* in) {
                     Eigen::AngleAxisd(k * in->u8(), Eigen::Vector3d::UnitX());
     f.t_map_lidar_m = Eigen::Vector3d(0.05 * in->i16(), 0.05 * in->i16(), 0.05 * in->i16());
   }
+  if (timed) {
+    // One time per point, or (mode bit 3) one short: the frame must be refused.
+    const std::uint32_t nt = (mode & 8) != 0 && n > 0 ? n - 1 : n;
+    f.point_time_s = skyray::Span<const float>(g_times, nt);
+    if (raw_pose) {
+      f.motion.omega_rad_s = Eigen::Vector3d(in->raw_float(), in->raw_float(), in->raw_float());
+      f.motion.velocity_m_s = Eigen::Vector3d(in->raw_float(), in->raw_float(), in->raw_float());
+    } else {  // up to 6.4 rad/s and 77 m/s per axis: beyond a road vehicle's bounds too
+      f.motion.omega_rad_s = Eigen::Vector3d(0.05 * in->i8(), 0.05 * in->i8(), 0.05 * in->i8());
+      f.motion.velocity_m_s = Eigen::Vector3d(0.6 * in->i8(), 0.6 * in->i8(), 0.6 * in->i8());
+    }
+  }
   const std::uint32_t frames_before = map->ring().size();
   const skyray::InsertReport r = map->insert_frame(f);
   TRACE("insert n=%u status=%d stored=%u nonfinite=%u range=%u ego=%u ground=%u trunc=%u refused=%u reset=%d\n", n,
@@ -126,9 +142,12 @@ void insert(skyray::SlidingWindowMap* map, Bytes* in) {
     return;
   }
   // Every point ends in exactly one place.
-  const std::uint64_t accounted = std::uint64_t{r.stored_points} + r.nonfinite + r.out_of_range + r.ego + r.ground +
-                                  r.downsampled + r.truncated + r.refused_by_grid;
+  const std::uint64_t accounted = std::uint64_t{r.stored_points} + r.nonfinite + r.bad_time + r.out_of_range + r.ego +
+                                  r.ground + r.downsampled + r.truncated + r.refused_by_grid;
   if (accounted != n) fail();
+  // A frame with times is compensated (with a plausible motion) or refused above; never silently rigid.
+  if (r.motion_compensated != !f.point_time_s.empty()) fail();
+  if (!timed && r.bad_time != 0) fail();
   if ((r.truncated > 0 || r.refused_by_grid > 0) != (r.status == skyray::Status::kCapacityExceeded)) fail();
   if (r.seq == 0 || map->ring().size() == 0 || map->ring().frame(map->ring().size() - 1).point_count != r.stored_points ||
       map->ring().frame_voxels(map->ring().size() - 1).size() != r.stored_voxels)

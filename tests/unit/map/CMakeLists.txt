@@ -3,6 +3,7 @@ skyray_add_gtest(test_map_property SOURCES test_map_property.cpp LIBS skyray_map
 skyray_add_gtest(test_map_beyond_paper SOURCES test_map_beyond_paper.cpp LIBS skyray_map LABELS map)
 skyray_add_gtest(test_map_noalloc SOURCES test_map_noalloc.cpp LIBS skyray_map LABELS map)
 skyray_add_gtest(test_map_bad_input SOURCES test_map_bad_input.cpp LIBS skyray_map LABELS map)
+skyray_add_gtest(test_map_motion_compensation SOURCES test_map_motion_compensation.cpp LIBS skyray_map LABELS map)
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp)
 if(NANOFLANN_INCLUDE_DIR)
   skyray_add_gtest(test_map_accuracy SOURCES test_map_accuracy.cpp LIBS skyray_map LABELS slow)  # ~40 s; not under ASan

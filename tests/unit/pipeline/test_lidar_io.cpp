@@ -193,6 +193,15 @@ TEST(PipelineConfig, ModeOverridesAndUnknownKeys) {
   EXPECT_EQ(p.nlos_clear_residual_m, 4.0);
   EXPECT_EQ(p.nlos_clear_min_los, 7u);
   EXPECT_EQ(p.nlos_clear_min_freedom, 0.5);
+  EXPECT_TRUE(p.map.motion_compensation);  // paper mode too: input conditioning, not a rule of the method
+  ASSERT_TRUE(parse_pipeline_config("map: {motion_compensation: false, max_point_time_s: 0.2}\n", "m.yaml", &p, &cap,
+                                    &err))
+      << err.to_string();
+  EXPECT_FALSE(p.map.motion_compensation);
+  EXPECT_EQ(p.map.max_point_time_s, 0.2);
+  ASSERT_TRUE(parse_pipeline_config("map: {max_point_time_s: 2}\n", "t.yaml", &p, &cap, &err));
+  ASSERT_NE(map_params_problem(p.map), nullptr);  // what skyray run reports before it starts
+  EXPECT_NE(std::string(map_params_problem(p.map)).find("max_point_time_s"), std::string::npos);
   err = ParseError();
   EXPECT_FALSE(parse_pipeline_config("map: {stepm: 1}\n", "q.yaml", &p, &cap, &err));
   EXPECT_EQ(err.field, "map.stepm");

@@ -1,0 +1,226 @@
+// Motion compensation of the map insert (core/map/sweep_motion.hpp,
+// docs/map.md "Motion compensation"): returns fired while the sensor turns and
+// moves land where the world has them, carving beams start where the sensor
+// was, and unusable timing is refused or counted, never silently rigid.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "tests/unit/map/map_fixture.hpp"
+
+namespace skyray::test {
+namespace {
+
+using Fx = MapFixture<4, 4096, 1 << 14>;
+
+VoxelKey key_at(const Eigen::Vector3d& w) {
+  const double inv = 1.0 / MapParams().voxel_size_m;
+  return VoxelKey{voxel_index(w.x(), inv), voxel_index(w.y(), inv), voxel_index(w.z(), inv)};
+}
+
+/// The sensor of one sweep: turning at omega about z and driving at v along
+/// its start x axis (start pose = map origin, height 1.9 m).
+struct TurningSensor {
+  double omega_rad_s = 0.8;
+  double v_m_s = 5.0;
+  Eigen::Vector3d start{0.0, 0.0, 1.9};
+  Eigen::Matrix3d rot(double dt) const { return Eigen::AngleAxisd(omega_rad_s * dt, Eigen::Vector3d::UnitZ()).matrix(); }
+  Eigen::Vector3d origin(double dt) const { return start + Eigen::Vector3d(v_m_s * dt, 0.0, 0.0); }
+  /// World point w as the sensor measured it at firing time dt.
+  LidarPoint measure(const Eigen::Vector3d& w, double dt) const {
+    const Eigen::Vector3d p = rot(dt).transpose() * (w - origin(dt));
+    return LidarPoint{static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
+  }
+  SweepMotion motion() const {
+    SweepMotion m;
+    m.omega_rad_s = Eigen::Vector3d(0.0, 0.0, omega_rad_s);
+    m.velocity_m_s = Eigen::Vector3d(v_m_s, 0.0, 0.0);
+    return m;
+  }
+};
+
+/// A timed frame and the world points it measured: a pole 60 m to the left
+/// (a tree trunk of the kind that smeared on corners), fired late in the sweep.
+struct TimedSweep {
+  std::vector<Eigen::Vector3d> world;
+  std::vector<LidarPoint> points;
+  std::vector<float> times;
+  LidarFrameInput input(const TurningSensor& s, bool with_times) const {
+    LidarFrameInput in;
+    in.points = Span<const LidarPoint>(points.data(), points.size());
+    in.t_map_lidar_m = s.start;
+    if (with_times) {
+      in.point_time_s = Span<const float>(times.data(), times.size());
+      in.motion = s.motion();
+    }
+    return in;
+  }
+};
+
+TimedSweep pole_sweep(const TurningSensor& s) {
+  TimedSweep f;
+  for (int i = 0; i < 40; ++i) {
+    // Voxel centres (0.5 m voxels), so any sub-centimetre error keeps the voxel.
+    const Eigen::Vector3d w(0.25, 60.25, 2.25 + 0.5 * (i % 10));
+    const float dt = 0.06f + 0.001f * static_cast<float>(i);
+    f.world.push_back(w);
+    f.points.push_back(s.measure(w, dt));
+    f.times.push_back(dt);
+  }
+  return f;
+}
+
+double worst_error_m(const SlidingWindowMap& map, const TimedSweep& f, const LidarFrameInput& in) {
+  std::vector<PackedPoint> packed(f.points.size());
+  const std::uint32_t n = map.filter_points(in, Span<PackedPoint>(packed.data(), packed.size()));
+  EXPECT_EQ(n, f.points.size());
+  FrameRecord rec;
+  rec.origin_m = in.t_map_lidar_m;
+  double worst = 0.0;
+  for (std::uint32_t i = 0; i < n; ++i)
+    worst = std::fmax(worst, (SlidingWindowMap::unpack(rec, packed[i]) - f.world[i]).norm());
+  return worst;
+}
+
+TEST(SweepMotion, BetweenTwoPosesGivesTheirRatesInTheStartFrame) {
+  const Eigen::Matrix3d r0 = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).matrix();
+  const Eigen::Matrix3d r1 = r0 * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitZ()).matrix();
+  const Eigen::Vector3d t0(1, 2, 3);
+  const Eigen::Vector3d t1 = t0 + r0 * Eigen::Vector3d(0.5, 0.0, 0.0);
+  const SweepMotion m = sweep_motion_between(r0, t0, r1, t1, 0.1);
+  EXPECT_NEAR((m.omega_rad_s - Eigen::Vector3d(0, 0, 0.5)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((m.velocity_m_s - Eigen::Vector3d(5, 0, 0)).norm(), 0.0, 1e-12);
+  EXPECT_TRUE(sweep_motion_plausible(m));
+  SweepMotion bad = m;
+  bad.omega_rad_s.z() = kMaxSweepOmega_rad_s + 0.1;
+  EXPECT_FALSE(sweep_motion_plausible(bad));
+  bad = m;
+  bad.velocity_m_s.x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(sweep_motion_plausible(bad));
+}
+
+TEST(SweepMotion, SecondOrderDeskewStaysWithinItsCubicBound) {
+  SweepMotion m;
+  m.omega_rad_s = Eigen::Vector3d(0.1, -0.2, 1.0);
+  m.velocity_m_s = Eigen::Vector3d(3, 1, 0);
+  const SweepDeskew d(m);
+  const Eigen::Vector3d p(80.0, -40.0, 5.0);
+  for (const double dt : {0.0, 0.02, 0.05, 0.1, -0.1}) {
+    const double th = m.omega_rad_s.norm() * std::fabs(dt);
+    const Eigen::Vector3d exact =
+        (th > 0.0 ? Eigen::AngleAxisd(th, m.omega_rad_s.normalized() * (dt < 0 ? -1.0 : 1.0)).matrix()
+                  : Eigen::Matrix3d::Identity()) * p + m.velocity_m_s * dt;
+    EXPECT_LE((d.point(p, dt) - exact).norm(), th * th * th / 6.0 * p.norm() * 1.01 + 1e-12) << dt;
+  }
+}
+
+TEST(MapMotionCompensation, TurningSweepLandsWhereTheWorldIs) {
+  const TurningSensor s;
+  const TimedSweep f = pole_sweep(s);
+  Fx fx;
+  ASSERT_EQ(fx.status, Status::kOk);
+  // Rigid, the pole's returns land metres beside it (0.8 rad/s x 0.1 s at 60 m)...
+  EXPECT_GT(worst_error_m(fx.map, f, f.input(s, false)), 2.0);
+  // ...compensated, within the packing's centimetre (plus the series' cubic term).
+  EXPECT_LT(worst_error_m(fx.map, f, f.input(s, true)), 0.02);
+
+  const InsertReport rep = fx.map.insert_frame(f.input(s, true));
+  EXPECT_EQ(rep.status, Status::kOk);
+  EXPECT_TRUE(rep.motion_compensated);
+  EXPECT_EQ(rep.stored_points, f.points.size());
+  for (const Eigen::Vector3d& w : f.world) EXPECT_TRUE(fx.map.grid().voxel_occupied(key_at(w))) << w.transpose();
+  EXPECT_EQ(fx.map.grid().stats().occupied_voxels, 10u);  // the pole's ten voxels, nothing smeared beside them
+}
+
+TEST(MapMotionCompensation, SwitchedOffTheTimesAreIgnored) {
+  const TurningSensor s;
+  const TimedSweep f = pole_sweep(s);
+  MapParams p;
+  p.motion_compensation = false;
+  Fx fx(p);
+  std::vector<PackedPoint> timed(f.points.size()), rigid(f.points.size());
+  ASSERT_EQ(fx.map.filter_points(f.input(s, true), Span<PackedPoint>(timed.data(), timed.size())), f.points.size());
+  ASSERT_EQ(fx.map.filter_points(f.input(s, false), Span<PackedPoint>(rigid.data(), rigid.size())), f.points.size());
+  for (std::size_t i = 0; i < timed.size(); ++i) {
+    EXPECT_EQ(timed[i].x_cm, rigid[i].x_cm);
+    EXPECT_EQ(timed[i].y_cm, rigid[i].y_cm);
+    EXPECT_EQ(timed[i].z_cm, rigid[i].z_cm);
+  }
+  EXPECT_FALSE(fx.map.insert_frame(f.input(s, true)).motion_compensated);
+}
+
+TEST(MapMotionCompensation, CarvingBeamStartsWhereTheSensorWas) {
+  // An old return sits on the beam the moving sensor fires at 0.1 s (from
+  // x = 1 m, 10 m/s) toward a wall 40 m to the left; a rigid sweep would cast
+  // that beam from x = 0 and pass 1 m beside it.
+  MapParams p;
+  p.transient_removal = false;
+  Fx fx(p);
+  ASSERT_EQ(fx.status, Status::kOk);
+  TurningSensor s;
+  s.omega_rad_s = 0.0;
+  s.v_m_s = 10.0;
+  const Eigen::Vector3d stale(1.25, 10.25, 1.9);
+  const Eigen::Vector3d beside(0.25, 10.25, 1.9);
+  ASSERT_EQ(fx.insert(frame_at({0, 0, 1.9}, {{1.25f, 10.25f, 0.0f}, {0.25f, 10.25f, 0.0f}})).status, Status::kOk);
+  TimedSweep f;
+  const Eigen::Vector3d wall(1.25, 40.25, 1.9);
+  f.world.push_back(wall);
+  f.points.push_back(s.measure(wall, 0.1));
+  f.times.push_back(0.1f);
+  ASSERT_EQ(fx.map.insert_frame(f.input(s, true)).status, Status::kOk);
+  EXPECT_EQ(fx.map.grid().effective_count(key_at(stale)), 0u);   // carved: the beam went through it
+  EXPECT_EQ(fx.map.grid().effective_count(key_at(beside)), 1u);  // not on any beam that was fired
+}
+
+TEST(MapMotionCompensation, UnusableTimingIsRefusedOrCounted) {
+  const TurningSensor s;
+  TimedSweep f = pole_sweep(s);
+  Fx fx;
+  // One time per point, or the frame is refused (not inserted rigid).
+  LidarFrameInput in = f.input(s, true);
+  in.point_time_s = Span<const float>(f.times.data(), f.times.size() - 1);
+  EXPECT_EQ(fx.map.insert_frame(in).status, Status::kInvalidArgument);
+  // A motion no road vehicle makes (or NaN) is refused too.
+  in = f.input(s, true);
+  in.motion.omega_rad_s.z() = 10.0;
+  EXPECT_EQ(fx.map.insert_frame(in).status, Status::kInvalidArgument);
+  in.motion.omega_rad_s.z() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(fx.map.insert_frame(in).status, Status::kInvalidArgument);
+  EXPECT_EQ(fx.map.ring().size(), 0u);
+  EXPECT_EQ(fx.map.stats().frames_rejected, 3u);
+  // A NaN or far-off firing time drops that return only, counted.
+  f.times[0] = std::numeric_limits<float>::quiet_NaN();
+  f.times[1] = 0.3f;   // beyond max_point_time_s = 0.25
+  f.times[2] = -0.3f;
+  const InsertReport rep = fx.map.insert_frame(f.input(s, true));
+  EXPECT_EQ(rep.status, Status::kOk);
+  EXPECT_EQ(rep.bad_time, 3u);
+  EXPECT_EQ(rep.stored_points, f.points.size() - 3);
+}
+
+TEST(MapMotionCompensation, ReturnMovedBeyondMaxRangeIsOutOfRange) {
+  // 119.9 m ahead, fired 0.25 s into a sweep driving forwards at 20 m/s: in
+  // the start frame it is 124.9 m away, past max_range (and the cm packing
+  // must never see it).
+  MapParams p;
+  Fx fx(p);
+  std::vector<LidarPoint> pts{{119.9f, 0.0f, 0.0f}};
+  std::vector<float> times{0.25f};
+  LidarFrameInput in;
+  in.points = Span<const LidarPoint>(pts.data(), pts.size());
+  in.t_map_lidar_m = Eigen::Vector3d(0, 0, 1.9);
+  in.point_time_s = Span<const float>(times.data(), times.size());
+  in.motion.velocity_m_s = Eigen::Vector3d(20.0, 0.0, 0.0);
+  const InsertReport rep = fx.map.insert_frame(in);
+  EXPECT_EQ(rep.status, Status::kOk);
+  EXPECT_EQ(rep.out_of_range, 1u);
+  EXPECT_EQ(rep.stored_points, 0u);
+}
+
+}  // namespace
+}  // namespace skyray::test
