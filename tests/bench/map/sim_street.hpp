@@ -6,6 +6,8 @@
 // yaw-only frame at the sweep's middle, so the map's level-mount ground band
 // applies (the sim's LiDAR is pitched 1.5 deg on the rack). No-return beams
 // are not produced by the simulator, so carving here uses returns only.
+// keep_raw also keeps each sweep as the sensor reports it (level frame at each
+// firing, firing times), for the motion-compensated pipeline benchmark.
 // Bench code: allocates, uses threads.
 #pragma once
 #include <Eigen/Geometry>
@@ -24,9 +26,20 @@
 
 namespace skyray::test {
 
+/// A sweep as the sensor reports it (keep_raw): each point in the level frame
+/// at its own firing time, with that time after the sweep start, and the level
+/// frame's pose at the start. What a motion-compensating insert is fed.
+struct RawSweep {
+  std::vector<LidarPoint> points;
+  std::vector<float> times_s;
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  ///< level frame -> ENU at the sweep start
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+};
+
 struct SimStreet {
   std::vector<ScanFrame> frames;          ///< map frame = the simulator's ENU frame
   std::vector<Eigen::Vector3d> antennas;  ///< GNSS antenna (ENU) at each frame's reference time
+  std::vector<RawSweep> raw;              ///< the same sweeps not de-skewed (keep_raw only)
   double lidar_height_m = 2.05;           ///< LiDAR origin above the road (for MapParams)
 };
 
@@ -35,7 +48,7 @@ struct SimStreet {
 /// frame after ground removal on `medium`, 4.7 M in 200 frames; twice the
 /// density gives the paper's ~10 M point window).
 inline SimStreet simulate_street(const std::string& preset, std::uint64_t seed, int n_frames, int threads,
-                                 double azimuth_density, bool keep_follower = false) {
+                                 double azimuth_density, bool keep_follower = false, bool keep_raw = false) {
   sim::PresetParams pp;
   if (!sim::preset_by_name(preset, &pp)) {
     std::fprintf(stderr, "bench_map: unknown sim preset %s\n", preset.c_str());
@@ -55,6 +68,11 @@ inline SimStreet simulate_street(const std::string& preset, std::uint64_t seed, 
   SimStreet out;
   out.frames.resize(static_cast<std::size_t>(n_frames));
   out.antennas.resize(static_cast<std::size_t>(n_frames));
+  if (keep_raw) out.raw.resize(static_cast<std::size_t>(n_frames));
+  // The level (yaw-only) frame of the LiDAR at time t.
+  const auto level_yaw = [](const Eigen::Matrix3d& r) {
+    return Eigen::AngleAxisd(std::atan2(r(1, 0), r(0, 0)), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  };
   std::atomic<int> next{0};
   auto lidar_pose = [&](double t, Eigen::Matrix3d* r, Eigen::Vector3d* o) {
     const sim::BodyPose bp = scene.ego.pose(t);
@@ -74,8 +92,7 @@ inline SimStreet simulate_street(const std::string& preset, std::uint64_t seed, 
       Eigen::Matrix3d r_ref;
       Eigen::Vector3d o_ref;
       lidar_pose(t_ref, &r_ref, &o_ref);
-      const double yaw = std::atan2(r_ref(1, 0), r_ref(0, 0));  // heading of the LiDAR x axis
-      const Eigen::Matrix3d r_yaw = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      const Eigen::Matrix3d r_yaw = level_yaw(r_ref);  // heading of the LiDAR x axis
       ScanFrame& f = out.frames[static_cast<std::size_t>(k)];
       f.q = Eigen::Quaterniond(r_yaw);
       f.t = o_ref;
@@ -85,14 +102,29 @@ inline SimStreet simulate_street(const std::string& preset, std::uint64_t seed, 
       Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
       Eigen::Vector3d o = Eigen::Vector3d::Zero();
       float last_t = -1.0f;
+      RawSweep* raw = keep_raw ? &out.raw[static_cast<std::size_t>(k)] : nullptr;
+      Eigen::Matrix3d r_fire_yaw = Eigen::Matrix3d::Identity();
+      if (raw != nullptr) {
+        Eigen::Matrix3d r0;
+        lidar_pose(spec.t_start_s, &r0, &raw->t);
+        raw->q = Eigen::Quaterniond(level_yaw(r0));
+        raw->points.reserve(pts.size());
+        raw->times_s.reserve(pts.size());
+      }
       for (const sim::LidarPoint& p : pts) {
         if (std::fabs(p.time_s - last_t) > 4e-5f) {  // one pose per firing sequence (46 us, < 0.5 mm of motion)
           lidar_pose(spec.t_start_s + p.time_s, &r, &o);
+          if (raw != nullptr) r_fire_yaw = level_yaw(r);
           last_t = p.time_s;
         }
         const Eigen::Vector3d enu = o + r * Eigen::Vector3d(p.x_m, p.y_m, p.z_m);
         const Eigen::Vector3d lvl = r_yaw.transpose() * (enu - o_ref);
         f.points.push_back({static_cast<float>(lvl.x()), static_cast<float>(lvl.y()), static_cast<float>(lvl.z())});
+        if (raw != nullptr) {
+          const Eigen::Vector3d fired = r_fire_yaw.transpose() * (enu - o);
+          raw->points.push_back({static_cast<float>(fired.x()), static_cast<float>(fired.y()), static_cast<float>(fired.z())});
+          raw->times_s.push_back(p.time_s);
+        }
       }
       const sim::BodyPose bp = scene.ego.pose(t_ref);
       out.antennas[static_cast<std::size_t>(k)] = bp.pos_enu_m + bp.q_enu_body * rig.antenna_in_body_m;

@@ -58,22 +58,25 @@ struct World {
   /// so that the epoch's own time meets its newest frame as in `skyray run`.
   std::vector<std::vector<TimedPose>> odometry, attitude;
   int next_frame = 0;
+  int compensated = 0;  ///< inserted sweeps the map de-skewed (all of them, unless the odometry has no motion)
 
   static int last_frame_of(int e) { return kWindow - 1 + kFramesPerEpoch * e; }
 
   World() {
     const auto t0 = std::chrono::steady_clock::now();
-    street = simulate_street("medium", 1, kFrames, 2, 1.0);
+    // Raw sweeps (each point as fired, with its time): the insert de-skews them
+    // as `skyray run` does with the simulator's PCD frames.
+    street = simulate_street("medium", 1, kFrames, 2, 1.0, false, true);
     load_epoch();
     const double t_epoch_s = epoch.time.to_seconds();
     odometry.resize(kEpochs + 1);
     attitude.resize(kEpochs + 1);
     for (int e = 0; e <= kEpochs; ++e) {
       for (int k = 0; k < kFrames; ++k) {
-        const ScanFrame& f = street.frames[static_cast<std::size_t>(k)];
+        const RawSweep& f = street.raw[static_cast<std::size_t>(k)];
         TimedPose p;
         p.t_s = t_epoch_s + (k - last_frame_of(e)) * kFramePeriodS;
-        p.q = f.q;  // map = ENU, body = the level LiDAR frame of the street
+        p.q = f.q;  // map = ENU, body = the level LiDAR frame of the street, at the sweep start
         p.t_m = f.t;
         odometry[static_cast<std::size_t>(e)].push_back(p);
         p.t_m.setZero();
@@ -128,10 +131,12 @@ struct World {
     pipeline->set_tracks(Span<const TimedPose>(o.data(), o.size()), Span<const TimedPose>(a.data(), a.size()));
   }
   void insert_next(int e) {
-    const ScanFrame& f = street.frames[static_cast<std::size_t>(next_frame)];
+    const RawSweep& f = street.raw[static_cast<std::size_t>(next_frame)];
     const double t_s = odometry[static_cast<std::size_t>(e)][static_cast<std::size_t>(next_frame)].t_s;
     ++next_frame;
-    pipeline->insert_frame(t_s, Span<const LidarPoint>(f.points.data(), f.points.size()));
+    const InsertReport r = pipeline->insert_frame(t_s, Span<const LidarPoint>(f.points.data(), f.points.size()), nullptr,
+                                                  Span<const float>(f.times_s.data(), f.times_s.size()));
+    compensated += r.motion_compensated ? 1 : 0;
   }
 };
 
@@ -173,6 +178,8 @@ void BM_PipelineWholeEpoch(benchmark::State& st) {
   st.counters["marched_per_epoch"] = static_cast<double>(marched) / static_cast<double>(e);
   st.counters["nlos_per_epoch"] = static_cast<double>(nlos) / static_cast<double>(e);
   st.counters["window_frames"] = w.pipeline->map().ring().size();
+  st.counters["motion_compensated_share"] = static_cast<double>(w.compensated) / w.next_frame;
+  if (w.compensated != w.next_frame) std::abort();  // the product's path: every sweep de-skewed
 }
 BENCHMARK(BM_PipelineWholeEpoch)->Iterations(kEpochs)->UseManualTime()->Unit(benchmark::kMillisecond);
 
