@@ -4,6 +4,7 @@ add_library(skyray_pipeline STATIC
   nlos_classifier.cpp
   method_adjust.cpp
   nlos_pipeline.cpp
+  sweep_motion_track.cpp
 )
 target_link_libraries(skyray_pipeline PUBLIC skyray_map skyray_core)
 skyray_embedded_options(skyray_pipeline)

@@ -4,6 +4,7 @@
 
 #include "core/map/ray_frame.hpp"
 #include "core/pipeline/nlos_classifier.hpp"
+#include "core/pipeline/sweep_motion_track.hpp"
 
 namespace skyray {
 
@@ -51,26 +52,7 @@ bool NlosPipeline::sweep_motion_for(const InterpolatedPose& start, double t_s, S
   for (const float dt : point_time_s)
     if (std::fabs(dt) <= params_.map.max_point_time_s && dt > span_s) span_s = dt;
   if (span_s < 1e-3) return false;
-  // The odometry's motion over the sweep, or (at the track's end, as online)
-  // over the same span just before it: constant over one sweep either way.
-  std::size_t hint = odo_hint_;
-  const InterpolatedPose end = interpolate_pose(sensors_.odometry, t_s + span_s, &hint);
-  const Eigen::Matrix3d r0 = start.q.normalized().toRotationMatrix();
-  if (end.status == Status::kOk && end.extrapolated_s == 0.0) {
-    *m = sweep_motion_between(r0, start.t_m, end.q.normalized().toRotationMatrix(), end.t_m, span_s);
-  } else {
-    hint = odo_hint_;
-    const InterpolatedPose before = interpolate_pose(sensors_.odometry, t_s - span_s, &hint);
-    if (before.status != Status::kOk || before.extrapolated_s != 0.0) return false;
-    const SweepMotion prev =
-        sweep_motion_between(before.q.normalized().toRotationMatrix(), before.t_m, r0, start.t_m, span_s);
-    // That motion is in L at t_s - span; in L at t_s the same rates, rotated once more.
-    const Eigen::Matrix3d r_prev_now = before.q.normalized().toRotationMatrix().transpose() * r0;
-    m->omega_rad_s = r_prev_now.transpose() * prev.omega_rad_s;
-    m->velocity_m_s = r_prev_now.transpose() * prev.velocity_m_s;
-  }
-  // A pose glitch is not a motion: the sweep stays rigid (the report says so).
-  return sweep_motion_plausible(*m);
+  return sweep_motion_from_track(sensors_.odometry, start, t_s, span_s, odo_hint_, m);
 }
 
 InsertReport NlosPipeline::insert_frame(double t_s, Span<const LidarPoint> points, double* extrapolated_s,

@@ -12,6 +12,7 @@
 #include "core/map/map_storage.hpp"
 #include "core/map/voxel_key.hpp"
 #include "core/pipeline/nlos_pipeline.hpp"
+#include "core/pipeline/sweep_motion_track.hpp"
 
 namespace skyray {
 namespace {
@@ -112,6 +113,56 @@ TEST_F(PipelineMotion, TimesNotOnePerPointRefuseTheFrame) {
   const InsertReport r = insert({kT0, kT0 + 0.1}, Span<const float>(times_.data(), times_.size() - 1));
   EXPECT_EQ(r.status, Status::kInvalidArgument);
   EXPECT_EQ(pipeline_->map().ring().size(), 0u);
+}
+
+// The motion itself, both ways of getting it. Over [t, t + 0.1] in L at t:
+// yaw rate kOmega and the map-x velocity kSpeed turned into L at t.
+class SweepMotionFromTrack : public ::testing::Test {
+ protected:
+  SweepMotion motion(const std::vector<double>& track_times, double t_s, bool* ok) {
+    std::vector<TimedPose> track;
+    for (const double t : track_times) track.push_back(pose_at(t));
+    const Span<const TimedPose> tr(track.data(), track.size());
+    const InterpolatedPose start = interpolate_pose(tr, t_s);
+    SweepMotion m;
+    *ok = sweep_motion_from_track(tr, start, t_s, 0.1, 0, &m);
+    return m;
+  }
+  static void expect_true_motion(const SweepMotion& m, double t_s) {
+    const double yaw = kOmega * (t_s - kT0);
+    EXPECT_NEAR((m.omega_rad_s - Eigen::Vector3d(0, 0, kOmega)).norm(), 0.0, 1e-9);
+    EXPECT_NEAR((m.velocity_m_s - Eigen::Vector3d(kSpeed * std::cos(yaw), -kSpeed * std::sin(yaw), 0)).norm(), 0.0, 1e-9);
+  }
+};
+
+TEST_F(SweepMotionFromTrack, InsideTheTrackItIsTheRelativePoseOverTheSweep) {
+  bool ok = false;
+  const double t = kT0 + 0.3;
+  const SweepMotion m = motion({kT0, kT0 + 0.1, kT0 + 0.2, kT0 + 0.3, kT0 + 0.4, kT0 + 0.5}, t, &ok);
+  ASSERT_TRUE(ok);
+  expect_true_motion(m, t);
+}
+
+TEST_F(SweepMotionFromTrack, AtTheTracksEndThePreviousSpanIsTurnedIntoTheStartFrame) {
+  // The velocity over [t - 0.1, t] is expressed in L at t - 0.1: 0.08 rad of yaw
+  // (0.4 m/s of a 5 m/s velocity) away from L at t unless it is turned.
+  bool ok = false;
+  const double t = kT0 + 0.3;
+  const SweepMotion m = motion({kT0, kT0 + 0.1, kT0 + 0.2, kT0 + 0.3}, t, &ok);
+  ASSERT_TRUE(ok);
+  expect_true_motion(m, t);
+}
+
+TEST_F(SweepMotionFromTrack, NoNeighbouringPoseOrAGlitchGivesNoMotion) {
+  bool ok = true;
+  motion({kT0}, kT0, &ok);
+  EXPECT_FALSE(ok);
+  // A 30 m jump between two poses 0.1 s apart: 300 m/s is no road vehicle.
+  std::vector<TimedPose> track{pose_at(kT0), pose_at(kT0 + 0.1)};
+  track[1].t_m.x() += 30.0;
+  const Span<const TimedPose> tr(track.data(), track.size());
+  SweepMotion m;
+  EXPECT_FALSE(sweep_motion_from_track(tr, interpolate_pose(tr, kT0), kT0, 0.1, 0, &m));
 }
 
 }  // namespace
