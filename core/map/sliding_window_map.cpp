@@ -121,6 +121,20 @@ struct FrameDeskew {
     *dt_s = dt;
     return std::fabs(dt) <= max_abs_s;  // false for NaN
   }
+  enum class Verdict : std::uint8_t { kKeep, kBadTime, kOutOfRange };
+  /// Return i (x, y, z as measured) moved into the sweep start's frame and
+  /// packed into *out. A return the motion carries past max_range (at most
+  /// |v| max_point_time_s) is out of range, which also keeps the cm packing
+  /// inside int16.
+  SKYRAY_ALWAYS_INLINE Verdict pack(std::size_t i, double x, double y, double z, const Eigen::Matrix3d& r,
+                                    double max_r2, PackedPoint* out) const {
+    double dt = 0.0;
+    if (!time_of(i, &dt)) return Verdict::kBadTime;
+    const Eigen::Vector3d p = deskew.point(Eigen::Vector3d(x, y, z), dt);
+    if (p.squaredNorm() > max_r2) return Verdict::kOutOfRange;
+    *out = pack_point(r, p.x(), p.y(), p.z());
+    return Verdict::kKeep;
+  }
 };
 
 /// Why a frame's timing cannot be used, or nullptr (the frame is refused then:
@@ -203,13 +217,9 @@ std::uint32_t SlidingWindowMap::filter_points(const LidarFrameInput& in, Span<Pa
     if (keep(x, y, z) != PointVerdict::kKeep) continue;
     if (!dsk.on()) {
       out[n++] = pack_point(r, x, y, z);
-      continue;
+    } else if (dsk.pack(i, x, y, z, r, keep.max_r2, &out[n]) == FrameDeskew::Verdict::kKeep) {
+      ++n;
     }
-    double dt = 0.0;
-    if (!dsk.time_of(i, &dt)) continue;
-    const Eigen::Vector3d p = dsk.deskew.point(Eigen::Vector3d(x, y, z), dt);
-    if (p.squaredNorm() > keep.max_r2) continue;
-    out[n++] = pack_point(r, p.x(), p.y(), p.z());
   }
   return n;
 }
@@ -291,13 +301,11 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
     if (!dsk.on()) {
       pp = pack_point(r, x, y, z);
     } else {
-      double dt = 0.0;
-      if (!dsk.time_of(i, &dt)) { ++rep.bad_time; continue; }
-      const Eigen::Vector3d p = dsk.deskew.point(Eigen::Vector3d(x, y, z), dt);
-      // Moved past max_range (at most |v| max_point_time_s): out of range, which
-      // also keeps the cm packing inside int16.
-      if (p.squaredNorm() > keep.max_r2) { ++rep.out_of_range; continue; }
-      pp = pack_point(r, p.x(), p.y(), p.z());
+      switch (dsk.pack(i, x, y, z, r, keep.max_r2, &pp)) {
+        case FrameDeskew::Verdict::kKeep: break;
+        case FrameDeskew::Verdict::kBadTime: ++rep.bad_time; continue;
+        case FrameDeskew::Verdict::kOutOfRange: ++rep.out_of_range; continue;
+      }
     }
     if (has_downsample_) {
       const Eigen::Vector3d p = unpack(rec, pp);
