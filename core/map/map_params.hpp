@@ -121,6 +121,26 @@ struct MapParams {
   /// vehicle in the next lane (a 4.4 m bus roof 5 m away is 26 deg up, far above the
   /// +10.7 deg field of view), not a facade taller than what was seen [m].
   double unobserved_min_distance_m = 5.0;
+  /// The column under the unobserved space must stand on the ground: occupied voxels
+  /// from its top down to within grounded_column_foot_m of the road (the road under the
+  /// window frame nearest to the column), with no run of more than
+  /// grounded_column_max_gap_voxels empty ones. Walls do; tree crowns (their lowest leaves
+  /// 2.5-3.5 m above the road) and a bus side whose lower part was carved away do not, and
+  /// the wall-continues-upward premise of (b) is wrong over them (docs/map.md).
+  bool unobserved_requires_grounded_column = true;
+  double grounded_column_foot_m = 2.0;               ///< [m] above the road
+  std::uint32_t grounded_column_max_gap_voxels = 4;  ///< longest run of empty voxels in the column [-]
+  /// ... and, once the window looked at the column from unobserved_column_min_view_m
+  /// or farther, its top must rise above the tallest road vehicle: the upper face of
+  /// its top voxel higher than unobserved_column_min_height_m above the road. A
+  /// vehicle alongside is never seen from above, so its top is "unobserved", and it
+  /// stands on the ground too; a facade seen from 20 m or farther shows more than
+  /// 5.7 m to the +10.7 deg beam, unless something hid it. Standing still, the
+  /// window saw everything from one place: a wall beside the car then shows no more
+  /// than a van, and the test is not applied (the premise of (b) is kept).
+  /// min_height 0 switches the test off [m].
+  double unobserved_column_min_height_m = 4.5;
+  double unobserved_column_min_view_m = 20.0;
 
   /// The paper's method literally: every improvement off.
   static MapParams paper() {

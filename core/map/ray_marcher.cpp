@@ -84,8 +84,65 @@ inline std::uint64_t occupied_columns(const BrickSlot& b) {
   return m;
 }
 
-bool unobserved_above_column(const SlidingWindowMap& map, std::uint32_t depth, const VoxelKey& k,
+/// True when the occupied column whose top voxel is `top` stands on the ground:
+/// a chain of voxels with a non-zero effective count from the top down to the
+/// voxel `foot`, no two of them more than max_gap + 1 apart. A carved or
+/// retired voxel is a gap. Walks the column's 8 occupancy bits per brick like
+/// unobserved_above_column; at most (top - foot) + max_gap + 1 voxels.
+bool column_stands_on_ground(const MapParams& prm, const VoxelKey& top, std::int32_t foot, BrickCache* cache) {
+  const auto max_step = static_cast<std::int32_t>(prm.grounded_column_max_gap_voxels) + 1;
+  std::int32_t last = top.z;  // lowest voxel of the chain so far
+  std::int32_t z = top.z - 1;  // next voxel to look at
+  while (last > foot) {
+    const std::int32_t z_min = last - max_step;  // lowest voxel that still continues the chain
+    if (z < z_min) return false;
+    const std::int32_t brick_lo = z & ~((1 << kBrickShift) - 1);
+    const std::int32_t lo = brick_lo > z_min ? brick_lo : z_min;
+    VoxelKey k{top.x, top.y, z};
+    const BrickSlot* b = cache->get(k);
+    std::uint32_t col = b == nullptr ? 0u : column_bits(*b, k) & bit_range(lo - brick_lo, z - brick_lo);
+    bool found = false;
+    while (col != 0) {
+      const int bit = highest_bit(col);
+      col &= ~(1u << bit);
+      k.z = brick_lo + bit;
+      if (brick_nibble(*b, k) != 0) {
+        found = true;
+        break;
+      }
+    }
+    if (found) {
+      last = k.z;
+      z = k.z - 1;
+    } else {
+      z = lo - 1;
+    }
+  }
+  return true;
+}
+
+/// Whether rule (b)'s premise (the wall continues upward) may hold over the
+/// occupied column whose unobserved top voxel is `top`: its top rises above
+/// the tallest road vehicle if the window looked at it from far enough, and it
+/// stands on the ground (MapParams unobserved_column_min_height_m / _min_view_m,
+/// unobserved_requires_grounded_column), both measured from the road under the
+/// window frame nearest to the column.
+bool column_may_continue_upward(const SlidingWindowMap& map, const MapParams& prm, const VoxelKey& top,
+                                BrickCache* cache) {
+  if (!prm.unobserved_requires_grounded_column && prm.unobserved_column_min_height_m <= 0.0) return true;
+  const double v = prm.voxel_size_m;
+  const SlidingWindowMap::ColumnView view = map.column_view((top.x + 0.5) * v, (top.y + 0.5) * v);
+  const double road_z_m = view.road_z_m;
+  if (prm.unobserved_column_min_height_m > 0.0 && view.farthest_m >= prm.unobserved_column_min_view_m &&
+      (top.z + 1) * v <= road_z_m + prm.unobserved_column_min_height_m)
+    return false;
+  return !prm.unobserved_requires_grounded_column ||
+         column_stands_on_ground(prm, top, voxel_index(road_z_m + prm.grounded_column_foot_m, 1.0 / v), cache);
+}
+
+bool unobserved_above_column(const SlidingWindowMap& map, const MapParams& prm, const VoxelKey& k,
                              BrickCache* cache) {
+  const std::uint32_t depth = prm.unobserved_column_depth;
   const std::uint32_t oldest = map.ring().size() > 0 ? map.ring().frame(0).seq : 0u;
   const std::int32_t z_end = k.z - static_cast<std::int32_t>(depth);
   std::int32_t z = k.z - 1;
@@ -120,7 +177,8 @@ bool unobserved_above_column(const SlidingWindowMap& map, std::uint32_t depth, c
       }
       // The top of this occupied column: observed if some beam of the window
       // crossed the voxel above it, or the field of view reached over it.
-      return s->above_free_seq == 0 || s->above_free_seq < oldest;
+      if (s->above_free_seq != 0 && s->above_free_seq >= oldest) return false;
+      return column_may_continue_upward(map, prm, below, cache);
     }
     z = lo - 1;
   }
@@ -486,7 +544,7 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
       const bool column_below =
           !one_brick || ((memo_columns_below >> ((here.x & 7) + 8 * (here.y & 7))) & 1u) != 0;
       if (column_below && cache.nibble(here) == 0 &&
-          unobserved_above_column(map, prm.unobserved_column_depth, here, &cache)) {
+          unobserved_above_column(map, prm, here, &cache)) {
         r.outcome = RayOutcome::kLikelyBlocked;
         r.distance_m = d;
         r.blocking_point_m = pt;
@@ -597,7 +655,7 @@ MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3
       break;
     }
     if (prm.unobserved_outcome && climbing && c == 0 && dda.t_m * hz >= prm.unobserved_min_distance_m &&
-        unobserved_above_column(*map_, prm.unobserved_column_depth, dda.key, &cache)) {
+        unobserved_above_column(*map_, prm, dda.key, &cache)) {
       r.outcome = RayOutcome::kLikelyBlocked;
       r.distance_m = dda.t_m;
       r.blocking_point_m = o + dda.t_m * u;

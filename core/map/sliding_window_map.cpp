@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/common/always_inline.hpp"
 #include "core/map/voxel_dda.hpp"
@@ -164,6 +165,16 @@ const char* map_params_problem(const MapParams& p) {
   if (!(p.unobserved_min_distance_m >= 0.0 && p.unobserved_min_distance_m <= 1000.0)) {
     return "map.unobserved_min_distance_m must be in [0, 1000] m";
   }
+  if (!(p.grounded_column_foot_m >= 0.0 && p.grounded_column_foot_m <= 50.0)) {
+    return "map.grounded_column_foot_m must be in [0, 50] m";
+  }
+  if (!(p.unobserved_column_min_height_m >= 0.0 && p.unobserved_column_min_height_m <= 50.0)) {
+    return "map.unobserved_column_min_height_m must be in [0, 50] m";
+  }
+  if (!(p.unobserved_column_min_view_m >= 0.0 && p.unobserved_column_min_view_m <= 1000.0)) {
+    return "map.unobserved_column_min_view_m must be in [0, 1000] m";
+  }
+  if (p.grounded_column_max_gap_voxels > 64) return "map.grounded_column_max_gap_voxels must be in [0, 64]";
   if (!(p.max_point_time_s > 0.0 && p.max_point_time_s <= 1.0)) return "map.max_point_time_s must be in (0, 1] s";
   return nullptr;
 }
@@ -517,6 +528,25 @@ void SlidingWindowMap::carve_frame(const LidarFrameInput& in, std::uint32_t seq,
     rep->carved_beams += beams;
     rep->carve_voxel_visits += visits;
   }
+}
+
+SlidingWindowMap::ColumnView SlidingWindowMap::column_view(double x_m, double y_m) const {
+  double best_d2 = std::numeric_limits<double>::infinity(), far_d2 = 0.0;
+  double origin_z = 0.0;
+  for (std::uint32_t i = 0; i < ring_.size(); ++i) {
+    const Eigen::Vector3d& o = ring_.frame(i).origin_m;
+    const double dx = o.x() - x_m, dy = o.y() - y_m;
+    const double d2 = dx * dx + dy * dy;
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      origin_z = o.z();
+    }
+    if (d2 > far_d2) far_d2 = d2;
+  }
+  ColumnView v;
+  v.road_z_m = origin_z - params_.lidar_height_m;
+  v.farthest_m = std::sqrt(far_d2);
+  return v;
 }
 
 void SlidingWindowMap::carve_ego_box(const Eigen::Matrix3d& r, const Eigen::Vector3d& t, std::uint32_t seq) {

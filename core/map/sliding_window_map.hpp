@@ -109,6 +109,18 @@ class SlidingWindowMap {
   const MapParams& params() const { return params_; }
   const MapStats& stats() const { return stats_; }
   double voxel_size_m() const { return params_.voxel_size_m; }
+  /// Where the window's frames stand relative to the map column at (x_m, y_m):
+  /// the road under the frame whose sensor is horizontally nearest to it (its
+  /// origin lowered by lidar_height_m; map z is up and the mount level, as for
+  /// ground removal), and the largest horizontal distance of any frame's sensor.
+  /// For rule (b)'s column tests: a local road height, so a slope of a few
+  /// percent over the window does not move the foot by metres, and how far the
+  /// window looked at the column from. O(N_sw); {-lidar_height_m, 0} when empty.
+  struct ColumnView {
+    double road_z_m = 0.0;
+    double farthest_m = 0.0;
+  };
+  ColumnView column_view(double x_m, double y_m) const;
   /// Map-frame position of a packed point of frame record f.
   static Eigen::Vector3d unpack(const FrameRecord& f, const PackedPoint& p) {
     return f.origin_m + 0.01 * Eigen::Vector3d(p.x_cm, p.y_cm, p.z_cm);

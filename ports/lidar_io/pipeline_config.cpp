@@ -96,6 +96,11 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
         else if (k == "fov_marks_observed_top") ok = get(x, name, k, &m.fov_marks_observed_top, err);
         else if (k == "fov_top_margin_voxels") ok = get(x, name, k, &m.fov_top_margin_voxels, err);
         else if (k == "unobserved_min_distance_m") ok = get(x, name, k, &m.unobserved_min_distance_m, err);
+        else if (k == "unobserved_requires_grounded_column") ok = get(x, name, k, &m.unobserved_requires_grounded_column, err);
+        else if (k == "grounded_column_foot_m") ok = get(x, name, k, &m.grounded_column_foot_m, err);
+        else if (k == "grounded_column_max_gap_voxels") ok = get(x, name, k, &m.grounded_column_max_gap_voxels, err);
+        else if (k == "unobserved_column_min_height_m") ok = get(x, name, k, &m.unobserved_column_min_height_m, err);
+        else if (k == "unobserved_column_min_view_m") ok = get(x, name, k, &m.unobserved_column_min_view_m, err);
         else if (k == "dda_count_threshold") ok = get(x, name, k, &m.dda_count_threshold, err);
         else if (k == "march_mode") {
           std::string s;

@@ -169,6 +169,9 @@ void march(const skyray::SlidingWindowMap& map, const skyray::MapParams& prm, By
   const Eigen::Vector3d u = direction(in, raw);
   skyray::MapParams q = prm;
   q.march_mode = (mode & 2) != 0 ? skyray::MarchMode::kVoxelDda : skyray::MarchMode::kFixedStep;
+  // Rule (b)'s column tests both ways (bits that also set the profile length).
+  if ((mode & 0x80) != 0) q.unobserved_requires_grounded_column = !q.unobserved_requires_grounded_column;
+  if ((mode & 0x40) != 0) q.unobserved_column_min_view_m = 0.0;
   const skyray::RayMarcher m(map, q);
   std::uint16_t profile[64];
   const std::size_t np = (mode >> 2) % 65u;

@@ -100,17 +100,20 @@ TEST_F(PipelineSimE2e, CrWlsBeatsWlsAndLowSatellitesAreDetected) {
   EXPECT_LT(cr->mean_m, 0.5 * wls->mean_m);
   EXPECT_GT(sky.bins[0].true_nlos, 50);
   // The map's own verdicts (the residual test's de-weightings count as LOS):
-  // 61.2/63.0/0.0 % detected, 11.8/11.4/0.3 % false alarms on this drive (before
-  // the field-of-view and 5 m rules of (b): 63.3/54.1/9.5 and 17.6/15.1/3.5 %). The
+  // 54.1/60.3/0.0 % detected, 5.9/6.6/0.3 % false alarms on this drive (before
+  // the grounded-column and vehicle-height tests of (b): 61.2/63.0/0.0 and
+  // 11.8/11.4/0.3 %, the final verdicts then and now 63.3 % detected at 0-30 deg;
+  // before the field-of-view and 5 m rules: 63.3/54.1/9.5 and 17.6/15.1/3.5 %). The
   // bounds guard the transient-return rule (without it: 38-58 % false alarms), the
-  // field-of-view rule (without it 17.6 % at 0-30 deg) and the 5 m rule (60-90 deg).
+  // field-of-view rule (without it 17.6 % at 0-30 deg), the 5 m rule (60-90 deg)
+  // and the column tests (without them 11.8 / 11.4 % at 0-30 / 30-60 deg).
   ASSERT_TRUE(sky.has_map_bins);
   for (const auto& b : sky.map_bins)
     std::printf("[skyray map] el %2.0f-%2.0f detection %.1f %% false alarm %.1f %%\n", b.lo_deg, b.hi_deg,
                 100.0 * b.detection_rate(), 100.0 * b.false_alarm_rate());
-  EXPECT_GT(sky.map_bins[0].detection_rate(), 0.60);
-  EXPECT_LT(sky.map_bins[0].false_alarm_rate(), 0.16);
-  EXPECT_LT(sky.map_bins[1].false_alarm_rate(), 0.18);
+  EXPECT_GT(sky.map_bins[0].detection_rate(), 0.50);
+  EXPECT_LT(sky.map_bins[0].false_alarm_rate(), 0.09);
+  EXPECT_LT(sky.map_bins[1].false_alarm_rate(), 0.09);
   EXPECT_LT(sky.map_bins[2].false_alarm_rate(), 0.02);
   // Issue 5: >= 90 % of the NLOS whose direct ray is blocked inside the space
   // the LiDAR observed (the simulator's sim/nlos_observed.csv), by the map alone.
@@ -125,7 +128,7 @@ TEST_F(PipelineSimE2e, CrWlsBeatsWlsAndLowSatellitesAreDetected) {
   // The final verdicts, after the residual tests (docs/pipeline.md step 6): the
   // leave-one-out clearing takes back the map's NLOS calls whose ranges agree
   // with the fix, which keeps issue 5's false-alarm targets (6 / 3 / 3 %) on this
-  // drive: 0.0 / 0.9 / 0.3 %. Without the clearing: 11.8 / 11.4 / 0.3 %.
+  // drive: 0.0 / 0.6 / 0.3 %. Without the clearing: 5.9 / 6.6 / 0.3 %.
   EXPECT_LE(sky.bins[0].false_alarm_rate(), 0.06);
   EXPECT_LE(sky.bins[1].false_alarm_rate(), 0.03);
   EXPECT_LE(sky.bins[2].false_alarm_rate(), 0.03);

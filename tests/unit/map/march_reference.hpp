@@ -14,6 +14,36 @@
 
 namespace skyray::test {
 
+/// Rule (b)'s column tests read literally: the road under the window frame
+/// nearest to the column, the top's height above it, then every voxel from the
+/// top down, one table read each, until the foot is reached or the gap is too long.
+inline bool reference_may_continue_upward(const SlidingWindowMap& map, const MapParams& p, const VoxelKey& top) {
+  const double v = p.voxel_size_m;
+  const double cx = (top.x + 0.5) * v, cy = (top.y + 0.5) * v;
+  double best = 1e300, farthest = 0.0, road_z = -map.params().lidar_height_m;
+  for (std::uint32_t i = 0; i < map.ring().size(); ++i) {
+    const Eigen::Vector3d& o = map.ring().frame(i).origin_m;
+    const double d = std::hypot(o.x() - cx, o.y() - cy);
+    if (d < best) {
+      best = d;
+      road_z = o.z() - map.params().lidar_height_m;
+    }
+    farthest = std::max(farthest, d);
+  }
+  if (p.unobserved_column_min_height_m > 0.0 && farthest >= p.unobserved_column_min_view_m &&
+      (top.z + 1) * v <= road_z + p.unobserved_column_min_height_m)
+    return false;
+  if (!p.unobserved_requires_grounded_column) return true;
+  const std::int32_t foot = voxel_index(road_z + p.grounded_column_foot_m, 1.0 / v);
+  std::int32_t last = top.z;
+  for (std::int32_t z = top.z - 1; last > foot; --z) {
+    if (last - z > static_cast<std::int32_t>(p.grounded_column_max_gap_voxels) + 1) return false;
+    const VoxelSlot* s = map.grid().find(VoxelKey{top.x, top.y, z});
+    if (s != nullptr && VoxelGrid::effective_count(*s) != 0) last = z;
+  }
+  return true;
+}
+
 /// Alg. 2 as in the paper, one table read per block voxel and step.
 inline MarchResult reference_fixed(const SlidingWindowMap& map, const MapParams& p, const Eigen::Vector3d& o,
                             const Eigen::Vector3d& u, std::vector<std::uint16_t>* profile) {
@@ -66,7 +96,8 @@ inline MarchResult reference_fixed(const SlidingWindowMap& map, const MapParams&
         const VoxelSlot* s = g.find(VoxelKey{here.x, here.y, here.z - static_cast<std::int32_t>(dd)});
         if (s == nullptr) continue;
         if (VoxelGrid::effective_count(*s) == 0 && s->first_seq == kRetiredTransientSeq) continue;  // a mover's trail
-        if (VoxelGrid::effective_count(*s) != 0 && (s->above_free_seq == 0 || s->above_free_seq < oldest)) {
+        if (VoxelGrid::effective_count(*s) != 0 && (s->above_free_seq == 0 || s->above_free_seq < oldest) &&
+            reference_may_continue_upward(map, p, VoxelKey{here.x, here.y, here.z - static_cast<std::int32_t>(dd)})) {
           r.outcome = RayOutcome::kLikelyBlocked;
           r.distance_m = d;
           r.blocking_point_m = pt;
@@ -114,7 +145,8 @@ inline MarchResult reference_dda(const SlidingWindowMap& map, const MapParams& p
         const VoxelSlot* b = g.find(VoxelKey{dda.key.x, dda.key.y, dda.key.z - static_cast<std::int32_t>(dd)});
         if (b == nullptr) continue;
         if (VoxelGrid::effective_count(*b) == 0 && b->first_seq == kRetiredTransientSeq) continue;  // a mover's trail
-        if (VoxelGrid::effective_count(*b) != 0 && (b->above_free_seq == 0 || b->above_free_seq < oldest)) {
+        if (VoxelGrid::effective_count(*b) != 0 && (b->above_free_seq == 0 || b->above_free_seq < oldest) &&
+            reference_may_continue_upward(map, p, VoxelKey{dda.key.x, dda.key.y, dda.key.z - static_cast<std::int32_t>(dd)})) {
           r.outcome = RayOutcome::kLikelyBlocked;
           r.distance_m = dda.t_m;
           r.blocking_point_m = o + dda.t_m * u;

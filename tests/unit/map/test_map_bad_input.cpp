@@ -156,6 +156,12 @@ TEST(MapBadInput, InitRejectsBadCapacitiesAndParams) {
   EXPECT_EQ(map.init(p, st->view()), Status::kInvalidArgument);
   p.unobserved_min_distance_m = std::nan("");
   EXPECT_EQ(map.init(p, st->view()), Status::kInvalidArgument);
+  p = MapParams();
+  p.grounded_column_foot_m = std::nan("");  // would make every column "floating" unnoticed
+  EXPECT_EQ(map.init(p, st->view()), Status::kInvalidArgument);
+  p.grounded_column_foot_m = 2.0;
+  p.grounded_column_max_gap_voxels = 1000;
+  EXPECT_EQ(map.init(p, st->view()), Status::kInvalidArgument);
 }
 
 TEST(MapBadInput, RejectedParamsNameTheirField) {

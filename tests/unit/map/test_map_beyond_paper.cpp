@@ -172,6 +172,113 @@ TEST(BeyondPaper, NoUnobservedVerdictOverAVehicleInTheNextLane) {
   EXPECT_EQ(RayMarcher(fd.map).march(a, u).outcome, RayOutcome::kLos);
 }
 
+TEST(BeyondPaper, NoUnobservedVerdictOverATreeCrownThatDoesNotStandOnTheGround) {
+  // A tree crown 20 m east: leaves from 5.0 to 8.0 m above the road, nothing
+  // under them (the trunk is elsewhere). The +10.7 deg top beam reaches 5.7 m
+  // there, so the crown's top is never seen and rule (b) would call the space
+  // above it blocked. It does not stand on the ground (5 m of empty column under
+  // it, more than the 4-voxel gap the rule allows above the 2 m foot), so the
+  // ray over it stays LOS. A wall of the same seen height does stand on the
+  // ground: the facade test above keeps its verdict with the default params.
+  Scene s;
+  s.boxes.push_back({{20.0, -3.0, 5.0}, {22.0, 3.0, 8.0}});
+  s.boxes.push_back({{-27.0, -60.0, 0.0}, {-25.0, 60.0, 40.0}});  // keeps the map's top high
+  MapParams floating_ok;
+  floating_ok.unobserved_requires_grounded_column = false;
+  MapParams high_foot;
+  high_foot.grounded_column_foot_m = 5.5;  // the crown's underside is then "near enough" to the road
+  Fx fd{MapParams()}, ff(floating_ok), fh(high_foot);
+  for (int i = 0; i < 20; ++i) {
+    const ScanFrame f = scan(s, Eigen::Vector3d(0, 0, 1.9), deg(90), pattern(), 0.1 * i);
+    fd.insert(f);
+    ff.insert(f);
+    fh.insert(f);
+  }
+  const Eigen::Vector3d a(0, 0, 1.9);
+  const Eigen::Vector3d u = enu_dir(deg(90), deg(25));  // over the crown at 11.2-12.2 m
+  ASSERT_FALSE(s.blocked(a, u));
+  EXPECT_EQ(RayMarcher(ff.map).march(a, u).outcome, RayOutcome::kLikelyBlocked);  // the false alarm
+  EXPECT_EQ(RayMarcher(fh.map).march(a, u).outcome, RayOutcome::kLikelyBlocked);
+  EXPECT_EQ(RayMarcher(fd.map).march(a, u).outcome, RayOutcome::kLos);
+  // The exact traversal applies the same rule.
+  MapParams dda;
+  dda.march_mode = MarchMode::kVoxelDda;
+  MapParams dda_floating_ok = floating_ok;
+  dda_floating_ok.march_mode = MarchMode::kVoxelDda;
+  EXPECT_EQ(RayMarcher(ff.map, dda_floating_ok).march(a, u).outcome, RayOutcome::kLikelyBlocked);
+  EXPECT_EQ(RayMarcher(fd.map, dda).march(a, u).outcome, RayOutcome::kLos);
+}
+
+TEST(BeyondPaper, NoUnobservedVerdictOverAVanAlongsideTwoLanesOver) {
+  // A 3.3 m van 6-8 m east drives alongside at the car's speed for 25 frames
+  // (1 m per frame): beyond the 5 m rule, on the ground, and its roof above the
+  // +10.7 deg beam (2.8-3.4 m there), so its top is "unobserved". The window
+  // looked at its column from 24 m, where a facade would have shown 6.4 m; its
+  // seen top is below the tallest road vehicle (4.5 m), so the premise that the
+  // wall continues upward is not applied to it.
+  Scene wall;
+  wall.boxes.push_back({{-27.0, -60.0, 0.0}, {-25.0, 60.0, 40.0}});  // keeps the map's top high
+  MapParams any_height;
+  any_height.unobserved_column_min_height_m = 0.0;
+  Fx fd{MapParams()}, fa(any_height);
+  Eigen::Vector3d pos;
+  for (int i = 0; i < 25; ++i) {
+    pos = Eigen::Vector3d(0, -24.0 + 1.0 * i, 1.9);
+    Scene s = wall;
+    s.boxes.push_back({{6.0, pos.y() - 3.0, 0.3}, {8.0, pos.y() + 3.0, 3.3}});
+    const ScanFrame f = scan(s, pos, deg(90), pattern(), 0.1 * i);
+    fd.insert(f);
+    fa.insert(f);
+  }
+  Scene now = wall;
+  now.boxes.push_back({{6.0, pos.y() - 3.0, 0.3}, {8.0, pos.y() + 3.0, 3.3}});
+  const Eigen::Vector3d u = enu_dir(deg(90), deg(40));  // over the van's roof at 6.9-8.6 m
+  ASSERT_FALSE(now.blocked(pos, u));
+  EXPECT_GE(fd.map.column_view(7.0, pos.y()).farthest_m, 24.0);
+  EXPECT_EQ(RayMarcher(fa.map).march(pos, u).outcome, RayOutcome::kLikelyBlocked);  // the false alarm
+  EXPECT_EQ(RayMarcher(fd.map).march(pos, u).outcome, RayOutcome::kLos);
+}
+
+TEST(BeyondPaper, UnobservedVerdictOverAFacadeSeenFromFarOrFromStandingStill) {
+  // A 40 m facade 10 m east. Driving past it from 40 m back, the window saw its
+  // column up to 9.5 m: a facade, not a vehicle, and the space above it is
+  // likely blocked. Standing still beside it for 20 frames, the window saw it
+  // only up to 3.8 m, no more than a van; with nothing seen from far, the
+  // vehicle-height test is not applied and (b) keeps the facade's verdict.
+  Scene tall;
+  tall.boxes.push_back({{10.0, -80.0, 0.0}, {12.0, 80.0, 40.0}});
+  Fx driving{MapParams()}, standing{MapParams()};
+  for (int i = 0; i < 40; ++i) driving.insert(scan(tall, Eigen::Vector3d(0, -39.0 + 1.0 * i, 1.9), deg(90), pattern(), 0.1 * i));
+  for (int i = 0; i < 20; ++i) standing.insert(scan(tall, Eigen::Vector3d(0, 0, 1.9), deg(90), pattern(), 0.1 * i));
+  const Eigen::Vector3d a(0, 0, 1.9);
+  const Eigen::Vector3d u_driving = enu_dir(deg(90), deg(50));   // meets the facade at 13.8 m: above its seen 9.5 m
+  const Eigen::Vector3d u_standing = enu_dir(deg(90), deg(25));  // at 6.6 m: above its seen 3.8 m
+  ASSERT_TRUE(tall.blocked(a, u_driving));
+  ASSERT_TRUE(tall.blocked(a, u_standing));
+  EXPECT_LT(standing.map.column_view(10.25, 0.0).farthest_m, 20.0);
+  EXPECT_EQ(RayMarcher(driving.map).march(a, u_driving).outcome, RayOutcome::kLikelyBlocked);
+  EXPECT_EQ(RayMarcher(standing.map).march(a, u_standing).outcome, RayOutcome::kLikelyBlocked);
+  MapParams always;
+  always.unobserved_column_min_view_m = 0.0;  // the test applied standing still too: the facade is lost
+  EXPECT_EQ(RayMarcher(standing.map, always).march(a, u_standing).outcome, RayOutcome::kLos);
+}
+
+TEST(BeyondPaper, TheColumnViewOfTheWindow) {
+  // Frames driven up a 10 % ramp: the road height rule (b) measures a column's
+  // foot from is that under the nearest sensor position, not the newest; the
+  // farthest frame says how far the window looked at the column from.
+  Fx fx{MapParams()};
+  for (int i = 0; i < 5; ++i) {
+    const Eigen::Vector3d pos(10.0 * i, 0.0, 1.9 + 1.0 * i);
+    fx.insert(frame_from_world({pos + Eigen::Vector3d(5.0, 0.0, 0.0)}, pos));
+  }
+  EXPECT_NEAR(fx.map.column_view(1.0, 3.0).road_z_m, 0.0, 1e-9);
+  EXPECT_NEAR(fx.map.column_view(1.0, 3.0).farthest_m, std::hypot(39.0, 3.0), 1e-9);
+  EXPECT_NEAR(fx.map.column_view(21.0, -3.0).road_z_m, 2.0, 1e-9);
+  EXPECT_NEAR(fx.map.column_view(200.0, 0.0).road_z_m, 4.0, 1e-9);
+  EXPECT_NEAR(fx.map.column_view(200.0, 0.0).farthest_m, 200.0, 1e-9);
+}
+
 TEST(BeyondPaper, SpecularCheckRejectsAPoleTheClosestRulePicks) {
   // Satellite west at 30 deg; a wall 10 m east faces it (true delay 2 * 10 * cos 30 = 17.32 m);
   // a lamp pole 4 m east, 3 m north is closer but cannot mirror the satellite onto the antenna.

@@ -20,9 +20,12 @@ namespace {
 using Fx = MapFixture<30, 40000, (1u << 16)>;
 
 /// A street with a bus that drives off (carved voxels), walls taller than the
-/// LiDAR sees (unobserved columns) and dense near facades (counts > 15).
+/// LiDAR sees (unobserved columns), tree crowns that do not stand on the ground
+/// (unobserved tops the grounded-column test of rule (b) refuses) and dense
+/// near facades (counts > 15).
 void build_street(Fx* fx) {
-  const Scene street = benchmark_street(3, 300.0);
+  Scene street = benchmark_street(3, 300.0);
+  for (double y = -60.0; y < 60.0; y += 20.0) street.boxes.push_back({{4.0, y, 3.2}, {6.5, y + 4.0, 6.0}});
   BeamPattern bp;
   bp.az_step_deg = 0.5;
   for (int i = 0; i < 30; ++i) {
@@ -44,9 +47,10 @@ TEST(MarchReference, FastMarchEqualsTableReadEveryStep) {
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> az(0.0, 2 * kPiD), el(-20.0, 89.0);
   const Eigen::Vector3d a(-2.0, 14.0, 2.0);
-  int blocked = 0, likely = 0, cases = 0;
-  for (int variant = 0; variant < 6; ++variant) {
+  int blocked = 0, likely = 0, cases = 0, refused_floating = 0;
+  for (int variant = 0; variant < 7; ++variant) {
     MapParams q;
+    q.unobserved_requires_grounded_column = variant != 6;
     q.march_mode = variant >= 4 ? MarchMode::kVoxelDda : MarchMode::kFixedStep;
     q.neighbourhood = variant % 2 == 1 ? Neighbourhood::k3x3x3 : Neighbourhood::k2x2x2;
     q.unobserved_outcome = variant != 2;
@@ -76,6 +80,8 @@ TEST(MarchReference, FastMarchEqualsTableReadEveryStep) {
         for (std::uint16_t c : want_profile) if (c) nonzero_want.push_back(c);
         ASSERT_EQ(nonzero_got, nonzero_want);
       }
+      if (variant == 6 && got.outcome == RayOutcome::kLikelyBlocked)
+        refused_floating += RayMarcher(fx.map).march(a, u).outcome != RayOutcome::kLikelyBlocked;
       blocked += got.outcome == RayOutcome::kNlos;
       likely += got.outcome == RayOutcome::kLikelyBlocked;
       ++cases;
@@ -85,6 +91,9 @@ TEST(MarchReference, FastMarchEqualsTableReadEveryStep) {
   EXPECT_GT(blocked, cases / 5);
   EXPECT_GT(likely, 20);
   EXPECT_GT(cases - blocked - likely, cases / 10);
+  // ... and the grounded-column test both ways: columns that stand on the
+  // ground (the counts above) and crowns it refuses.
+  EXPECT_GT(refused_floating, 5);
 }
 
 /// Fixed-step march at 0.5 m voxels and steps from 0.5 m, 2x2x2 blocks, N_thres 2.

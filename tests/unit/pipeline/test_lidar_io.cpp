@@ -199,6 +199,18 @@ TEST(PipelineConfig, ModeOverridesAndUnknownKeys) {
       << err.to_string();
   EXPECT_FALSE(p.map.motion_compensation);
   EXPECT_EQ(p.map.max_point_time_s, 0.2);
+  EXPECT_TRUE(p.map.unobserved_requires_grounded_column);
+  ASSERT_TRUE(parse_pipeline_config(
+      "map: {unobserved_requires_grounded_column: false, grounded_column_foot_m: 2.5, grounded_column_max_gap_voxels: 6}\n",
+      "g.yaml", &p, &cap, &err))
+      << err.to_string();
+  EXPECT_FALSE(p.map.unobserved_requires_grounded_column);
+  EXPECT_EQ(p.map.grounded_column_foot_m, 2.5);
+  EXPECT_EQ(p.map.grounded_column_max_gap_voxels, 6u);
+  ASSERT_TRUE(parse_pipeline_config("map: {grounded_column_max_gap_voxels: 65}\n", "h.yaml", &p, &cap, &err));
+  ASSERT_NE(map_params_problem(p.map), nullptr);
+  EXPECT_NE(std::string(map_params_problem(p.map)).find("grounded_column_max_gap_voxels"), std::string::npos);
+  p.map.grounded_column_max_gap_voxels = 4;
   ASSERT_TRUE(parse_pipeline_config("map: {max_point_time_s: 2}\n", "t.yaml", &p, &cap, &err));
   ASSERT_NE(map_params_problem(p.map), nullptr);  // what skyray run reports before it starts
   EXPECT_NE(std::string(map_params_problem(p.map)).find("max_point_time_s"), std::string::npos);
