@@ -53,6 +53,15 @@ class FrameRing {
     const std::uint32_t s = slot_of(i);
     return Span<const FrameVoxel>(voxels_.data() + std::size_t{s} * voxels_per_frame_, frames_[s].voxel_count);
   }
+  /// The window's records oldest first as at most two contiguous runs (the ring
+  /// wraps once): frames(0) then frames(1), no modulo per frame for loops over
+  /// the whole window (rule (b)'s column view reads every origin).
+  Span<const FrameRecord> run(int which) const {
+    const std::uint32_t cap = capacity_frames();
+    const std::uint32_t first = size_ < cap - head_ ? size_ : cap - head_;
+    return which == 0 ? Span<const FrameRecord>(frames_.data() + head_, first)
+                      : Span<const FrameRecord>(frames_.data(), size_ - first);
+  }
   /// Absolute voxel key of record v of frame f.
   static VoxelKey key_of(const FrameRecord& f, const FrameVoxel& v) {
     return VoxelKey{f.origin_key.x + v.dk[0], f.origin_key.y + v.dk[1], f.origin_key.z + v.dk[2]};

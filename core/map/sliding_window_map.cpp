@@ -533,15 +533,18 @@ void SlidingWindowMap::carve_frame(const LidarFrameInput& in, std::uint32_t seq,
 SlidingWindowMap::ColumnView SlidingWindowMap::column_view(double x_m, double y_m) const {
   double best_d2 = std::numeric_limits<double>::infinity(), far_d2 = 0.0;
   double origin_z = 0.0;
-  for (std::uint32_t i = 0; i < ring_.size(); ++i) {
-    const Eigen::Vector3d& o = ring_.frame(i).origin_m;
-    const double dx = o.x() - x_m, dy = o.y() - y_m;
-    const double d2 = dx * dx + dy * dy;
-    if (d2 < best_d2) {
-      best_d2 = d2;
-      origin_z = o.z();
+  // Oldest first, the ring's two contiguous runs (ring_.frame(i) costs a modulo
+  // per frame: the loop was a fifth of a LOS ray's time on the bench street).
+  for (int part = 0; part < 2; ++part) {
+    for (const FrameRecord& f : ring_.run(part)) {
+      const double dx = f.origin_m.x() - x_m, dy = f.origin_m.y() - y_m;
+      const double d2 = dx * dx + dy * dy;
+      if (d2 < best_d2) {
+        best_d2 = d2;
+        origin_z = f.origin_m.z();
+      }
+      if (d2 > far_d2) far_d2 = d2;
     }
-    if (d2 > far_d2) far_d2 = d2;
   }
   ColumnView v;
   v.road_z_m = origin_z - params_.lidar_height_m;

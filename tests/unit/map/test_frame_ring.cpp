@@ -54,6 +54,25 @@ TEST(FrameVoxelSplit, SpreadsCountAndSumsExactlyOverRecordsOf16Bits) {
   EXPECT_EQ(frame_voxel_records(3, negative), 0u);  // unstorable: the insert refuses the voxel
 }
 
+TEST(FrameRing, ItsTwoRunsAreTheWindowOldestFirstWhereverTheRingWraps) {
+  // 5 frame slots, 0..12 frames inserted (the window evicts the oldest when
+  // full): run(0) then run(1) must list exactly frame(0) .. frame(size - 1).
+  using Storage = StaticMapStorage<5, 16, 64>;
+  auto st = std::make_unique<Storage>();
+  SlidingWindowMap m;
+  ASSERT_EQ(m.init(plain_params(), st->view()), Status::kOk);
+  for (int n = 0; n <= 12; ++n) {
+    std::vector<const FrameRecord*> runs;
+    for (int part = 0; part < 2; ++part)
+      for (const FrameRecord& f : m.ring().run(part)) runs.push_back(&f);
+    ASSERT_EQ(runs.size(), m.ring().size()) << n;
+    for (std::uint32_t i = 0; i < m.ring().size(); ++i) EXPECT_EQ(runs[i], &m.ring().frame(i)) << n << " " << i;
+    ASSERT_EQ(m.insert_frame(frame_at({1.0 * n, 0, 1.9}, {{5.0f, 0.0f, 0.0f}}).input()).status, Status::kOk);
+  }
+  EXPECT_EQ(m.ring().size(), 5u);
+  EXPECT_EQ(m.ring().frame(0).origin_m.x(), 8.0);
+}
+
 TEST(FrameRing, AVoxelWithMoreThan16BitsOfPointsRoundTripsThroughEvict) {
   // 70 000 points of one frame in one 0.5 m voxel: the count needs two records,
   // the offset sums (about 25 cm each) 27; evict must take all of them out again.
