@@ -14,6 +14,7 @@ markdown section with the per-seed and pooled figures the issue asks for.
 
   tests/tools/pipeline_results.py [--build build] [--presets medium,deep]
       [--seeds 1,2,3] [--duration-s 300] [--work build/pipeline_eval] [--out FILE]
+      [--modes skyray,...] [--config params.yaml]
 
 Every number in docs/results-pipeline.md comes from this command (fixed seeds).
 A 300 s drive writes ~4 GB of PCD frames; --keep-datasets keeps them for reruns.
@@ -126,6 +127,9 @@ def main():
     ap.add_argument("--out", default="-")
     ap.add_argument("--keep-datasets", action="store_true")
     ap.add_argument("--modes", default="skyray,paper,oracle,truthpose,delays,resonly")
+    ap.add_argument("--config", default=None,
+                    help="params.yaml given to every skyray run (a parameter sweep: use its own --work, "
+                         "runs are cached by their output folder)")
     a = ap.parse_args()
     modes = [m for m in MODES if m[0] in a.modes.split(",")]
     sky = os.path.abspath(os.path.join(a.build, "skyray"))
@@ -147,6 +151,8 @@ def main():
                     extra = ["--nlos-oracle", os.path.join(ds, "truth", "nlos.csv")]
                     if mode == "delays":
                         extra = extra + ["--nlos-oracle-delays"]
+                if a.config:
+                    extra = extra + ["--config", os.path.abspath(a.config)]
                 src = truth_pose_view(sky, ds, preset, seed, a.duration_s) if mode == "truthpose" else ds
                 rep = evaluate(sky, src, os.path.join(work, f"{preset}-s{seed}-{a.duration_s}s-{mode}"), extra)
                 per[mode].append(rep)
