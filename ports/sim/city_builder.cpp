@@ -173,6 +173,7 @@ Scene build_city(const PresetParams& preset, std::uint64_t seed, double duration
   tp.min_speed_mps = preset.min_speed_mps;
   tp.max_speed_mps = preset.max_speed_mps;
   tp.lane_offset_m = 0.5 * lane_w;
+  tp.stops = preset.stops;
   scene.ego = Trajectory(path, tp, seed);
 
   const double keep_m = 180.0;  // build objects this close to the route only

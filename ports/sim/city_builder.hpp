@@ -24,6 +24,7 @@ struct PresetParams {
   double follow_share = 0.0;      ///< share of the drive spent behind a bus in the ego lane
   RouteShape route = RouteShape::kLShape;
   double min_speed_mps = 3.0, max_speed_mps = 10.0;
+  int stops = 0;  ///< standstills of 20 s (TrajectoryParams::stops; `skyray sim --stops N`)
 };
 
 /// Known names: open, medium, deep, bus. Returns false for an unknown name.

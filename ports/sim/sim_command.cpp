@@ -27,7 +27,7 @@ void usage() {
   std::fprintf(stderr,
                "usage: skyray sim <open|medium|deep|bus> [--seed N] [--duration-s S] [--lidar HDL-32E|VLP-16]\n"
                "                  [--pcap] [--ubx] [--xsens] [--no-lidar] [--no-gnss] [--no-noise] [--gnss-epoch 2020|2019]\n"
-               "                  [--shared-data DIR] [--threads N] --out <dataset-dir>\n");
+               "                  [--shared-data DIR] [--threads N] [--stops N] --out <dataset-dir>\n");
 }
 
 }  // namespace
@@ -58,6 +58,10 @@ int run_sim_command(int argc, char** argv) {
       std::uint64_t n = 0;
       ok = value(&v) && parse_u64(v, &n) && n >= 1 && n <= 64;
       opt.threads = static_cast<int>(n);
+    } else if (a == "--stops") {
+      std::uint64_t n = 0;
+      ok = value(&v) && parse_u64(v, &n) && n <= 100;
+      opt.stops = static_cast<int>(n);
     } else if (a == "--pcap") opt.pcap = true;
     else if (a == "--ubx") opt.ubx = true;
     else if (a == "--xsens") opt.xsens = true;

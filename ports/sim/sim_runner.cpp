@@ -270,6 +270,11 @@ bool run_sim(const SimOptions& opt, SimSummary* summary, std::string* err) {
     *err = "--duration-s must be in (0, 3600]";
     return false;
   }
+  if (opt.stops < 0 || opt.stops * 32.0 > opt.duration_s) {
+    *err = "--stops must be >= 0 and leave 32 s of the drive per stop (20 s standing, 2 x 6 s of ramps)";
+    return false;
+  }
+  preset.stops = opt.stops;
   LidarModel model;
   if (!lidar_model_by_name(opt.lidar_model, &model)) {
     *err = "unknown LiDAR model '" + opt.lidar_model + "' (HDL-32E, VLP-16)";

@@ -22,6 +22,7 @@ struct SimOptions {
   std::string gnss_epoch = "2020";  ///< 2020: GPS+BDS+GAL (hk-tst-2020-f9p-static nav); 2019: GPS+BDS (hk-tst-2019-m8t-drive nav)
   std::string shared_data_dir;      ///< folder holding the hk-tst-* folders; empty: $SKYRAY_SHARED_DATA or the built-in default
   int threads = 2;
+  int stops = 0;  ///< standstills of 20 s spread over the drive (a red light; the presets never stop)
 };
 
 struct SimSummary {

@@ -7,6 +7,22 @@
 
 namespace skyray::sim {
 
+namespace {
+
+/// 0 while standing at a stop, 1 away from every stop, a cosine ramp between.
+double stop_envelope(const TrajectoryParams& p, double t_s) {
+  double g = 1.0;
+  for (int k = 0; k < p.stops; ++k) {
+    const double c = (k + 0.5) * p.duration_s / p.stops;
+    const double d = std::fabs(t_s - c) - 0.5 * p.stop_duration_s;  // time outside the standstill
+    if (d <= 0.0) return 0.0;
+    if (d < p.stop_ramp_s) g = std::min(g, 0.5 - 0.5 * std::cos(3.141592653589793 * d / p.stop_ramp_s));
+  }
+  return g;
+}
+
+}  // namespace
+
 Trajectory::Trajectory(const RoutePath& path, const TrajectoryParams& params, std::uint64_t seed)
     : path_(path), params_(params) {
   SimRng rng(seed, Stream::kTrajectory);
@@ -21,7 +37,8 @@ Trajectory::Trajectory(const RoutePath& path, const TrajectoryParams& params, st
   for (std::size_t i = 0; i < n; ++i) {
     const double t = static_cast<double>(i) * dt_s_;
     // 0.75 + 0.25 of the half range keeps v strictly inside [min, max].
-    const double v = mid + amp * (0.75 * std::sin(6.283185307 * t / p1 + ph1) + 0.2 * std::sin(6.283185307 * t / p2 + ph2));
+    double v = mid + amp * (0.75 * std::sin(6.283185307 * t / p1 + ph1) + 0.2 * std::sin(6.283185307 * t / p2 + ph2));
+    if (params.stops > 0) v *= stop_envelope(params, t);
     v_mps_[i] = v;
     s_m_[i] = s;
     s += v * dt_s_;

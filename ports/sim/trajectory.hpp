@@ -26,12 +26,20 @@ struct TrajectoryParams {
   double lane_offset_m = 1.75;  ///< lateral offset from the centreline (+ left)
   double body_height_m = 0.5;
   double duration_s = 60.0;
+  /// Stops (a red light, a queue): `stops` standstills of stop_duration_s, their
+  /// centres evenly spread over the drive ((k + 0.5) duration / stops), entered and
+  /// left along stop_ramp_s with a cosine ramp of the speed. 0 stops: the speed
+  /// profile is exactly the stop-free one.
+  int stops = 0;
+  double stop_duration_s = 20.0;
+  double stop_ramp_s = 6.0;
 };
 
 class Trajectory {
  public:
   Trajectory() = default;
-  /// Speed profile: sum of two slow sinusoids with seeded phases and periods.
+  /// Speed profile: sum of two slow sinusoids with seeded phases and periods,
+  /// times the stops' envelope (TrajectoryParams::stops).
   Trajectory(const RoutePath& path, const TrajectoryParams& params, std::uint64_t seed);
 
   /// Pose at time t_s since the start (0..duration), linear in the 100 Hz table.

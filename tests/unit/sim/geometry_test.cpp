@@ -224,6 +224,31 @@ TEST(SignalPath, MovingBusOccludesThenClears) {
   EXPECT_FALSE(scene.first_hit(antenna, {0, -1, 0}, 100.0, at4, &scratch, &hit));
 }
 
+TEST(Trajectory, StopsStandStillForTheirDurationAndLeaveTheRestOfTheProfileAlone) {
+  // Two stops in 120 s: centres at 30 and 90 s, standing 20 s each, 6 s ramps.
+  const RoutePath path({{0, 0}, {2000, 0}}, false, 10.0);
+  TrajectoryParams none;
+  none.duration_s = 120.0;
+  TrajectoryParams two = none;
+  two.stops = 2;
+  const Trajectory free_run(path, none, 7), stopping(path, two, 7);
+  for (double t : {21.0, 30.0, 39.0, 81.0, 90.0, 99.0}) {
+    EXPECT_EQ(stopping.pose(t).speed_mps, 0.0) << t;
+    EXPECT_NEAR(stopping.s_at(t), stopping.s_at(30.0 + (t > 60.0 ? 60.0 : 0.0)), 1e-9) << t;  // not moving
+  }
+  // Away from the stops (beyond the ramps) the speed is the stop-free one.
+  for (double t : {5.0, 13.9, 46.1, 60.0, 106.1, 115.0})
+    EXPECT_DOUBLE_EQ(stopping.pose(t).speed_mps, free_run.pose(t).speed_mps) << t;
+  // On a ramp it is between 0 and the stop-free speed, and the deceleration stays car-like.
+  const double v_ramp = stopping.pose(17.0).speed_mps;
+  EXPECT_GT(v_ramp, 0.0);
+  EXPECT_LT(v_ramp, free_run.pose(17.0).speed_mps);
+  for (double t = 0.0; t < 120.0; t += 0.05)
+    EXPECT_LT(std::fabs(stopping.pose(t + 0.05).speed_mps - stopping.pose(t).speed_mps) / 0.05, 3.5) << t;
+  // Without stops the profile is exactly the old one.
+  EXPECT_EQ(Trajectory(path, none, 7).s_at(77.7), free_run.s_at(77.7));
+}
+
 TEST(Scene, GroundHitAndGridAgreeWithHandValues) {
   Scene scene;
   scene.statics.push_back(box(20, 30, -5, 5, 30, ObjectKind::kBuilding, true, 0));
