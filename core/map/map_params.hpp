@@ -130,6 +130,13 @@ struct MapParams {
   bool unobserved_requires_grounded_column = true;
   double grounded_column_foot_m = 2.0;               ///< [m] above the road
   std::uint32_t grounded_column_max_gap_voxels = 4;  ///< longest run of empty voxels in the column [-]
+  /// The grounded test is applied only while the car moves: its sensor travelled at
+  /// least grounded_column_min_travel_m over the last grounded_column_travel_frames
+  /// frames. Standing still, the lower part of a facade stays hidden behind trees,
+  /// parked cars and buses from the one place the window sees it from, and the
+  /// test would take its verdict away (docs/map.md "Standing still"). 0 m: always.
+  double grounded_column_min_travel_m = 5.0;
+  std::uint32_t grounded_column_travel_frames = 50;
   /// ... and, once the window looked at the column from unobserved_column_min_view_m
   /// or farther, its top must rise above the tallest road vehicle: the upper face of
   /// its top voxel higher than unobserved_column_min_height_m above the road. A

@@ -123,10 +123,11 @@ bool column_stands_on_ground(const MapParams& prm, const VoxelKey& top, std::int
 
 /// Whether rule (b)'s premise (the wall continues upward) may hold over the
 /// occupied column whose unobserved top voxel is `top`: its top rises above
-/// the tallest road vehicle if the window looked at it from far enough, and it
-/// stands on the ground (MapParams unobserved_column_min_height_m / _min_view_m,
-/// unobserved_requires_grounded_column), both measured from the road under the
-/// window frame nearest to the column.
+/// the tallest road vehicle if the window looked at it from far enough, and,
+/// while the car moves, it stands on the ground (MapParams
+/// unobserved_column_min_height_m / _min_view_m, unobserved_requires_grounded_column,
+/// grounded_column_min_travel_m), both measured from the road under the window
+/// frame nearest to the column.
 bool column_may_continue_upward(const SlidingWindowMap& map, const MapParams& prm, const VoxelKey& top,
                                 BrickCache* cache) {
   if (!prm.unobserved_requires_grounded_column && prm.unobserved_column_min_height_m <= 0.0) return true;
@@ -136,8 +137,10 @@ bool column_may_continue_upward(const SlidingWindowMap& map, const MapParams& pr
   if (prm.unobserved_column_min_height_m > 0.0 && view.farthest_m >= prm.unobserved_column_min_view_m &&
       (top.z + 1) * v <= road_z_m + prm.unobserved_column_min_height_m)
     return false;
-  return !prm.unobserved_requires_grounded_column ||
-         column_stands_on_ground(prm, top, voxel_index(road_z_m + prm.grounded_column_foot_m, 1.0 / v), cache);
+  if (!prm.unobserved_requires_grounded_column ||
+      map.recent_travel_m(prm.grounded_column_travel_frames) < prm.grounded_column_min_travel_m)
+    return true;
+  return column_stands_on_ground(prm, top, voxel_index(road_z_m + prm.grounded_column_foot_m, 1.0 / v), cache);
 }
 
 bool unobserved_above_column(const SlidingWindowMap& map, const MapParams& prm, const VoxelKey& k,

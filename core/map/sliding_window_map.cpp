@@ -174,6 +174,9 @@ const char* map_params_problem(const MapParams& p) {
   if (!(p.unobserved_column_min_view_m >= 0.0 && p.unobserved_column_min_view_m <= 1000.0)) {
     return "map.unobserved_column_min_view_m must be in [0, 1000] m";
   }
+  if (!(p.grounded_column_min_travel_m >= 0.0 && p.grounded_column_min_travel_m <= 1000.0)) {
+    return "map.grounded_column_min_travel_m must be in [0, 1000] m";
+  }
   if (p.grounded_column_max_gap_voxels > 64) return "map.grounded_column_max_gap_voxels must be in [0, 64]";
   if (!(p.max_point_time_s > 0.0 && p.max_point_time_s <= 1.0)) return "map.max_point_time_s must be in (0, 1] s";
   return nullptr;
@@ -550,6 +553,14 @@ SlidingWindowMap::ColumnView SlidingWindowMap::column_view(double x_m, double y_
   v.road_z_m = origin_z - params_.lidar_height_m;
   v.farthest_m = std::sqrt(far_d2);
   return v;
+}
+
+double SlidingWindowMap::recent_travel_m(std::uint32_t frames) const {
+  if (ring_.size() < 2) return 0.0;
+  const std::uint32_t newest = ring_.size() - 1;
+  const Eigen::Vector3d& a = ring_.frame(newest).origin_m;
+  const Eigen::Vector3d& b = ring_.frame(frames < newest ? newest - frames : 0u).origin_m;
+  return std::hypot(a.x() - b.x(), a.y() - b.y());
 }
 
 void SlidingWindowMap::carve_ego_box(const Eigen::Matrix3d& r, const Eigen::Vector3d& t, std::uint32_t seq) {

@@ -121,6 +121,9 @@ class SlidingWindowMap {
     double farthest_m = 0.0;
   };
   ColumnView column_view(double x_m, double y_m) const;
+  /// Horizontal distance between the newest frame's sensor and that of the frame
+  /// `frames` before it (or the oldest in the window); 0 for fewer than 2 frames.
+  double recent_travel_m(std::uint32_t frames) const;
   /// Map-frame position of a packed point of frame record f.
   static Eigen::Vector3d unpack(const FrameRecord& f, const PackedPoint& p) {
     return f.origin_m + 0.01 * Eigen::Vector3d(p.x_cm, p.y_cm, p.z_cm);

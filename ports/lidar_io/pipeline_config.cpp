@@ -99,6 +99,8 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
         else if (k == "unobserved_requires_grounded_column") ok = get(x, name, k, &m.unobserved_requires_grounded_column, err);
         else if (k == "grounded_column_foot_m") ok = get(x, name, k, &m.grounded_column_foot_m, err);
         else if (k == "grounded_column_max_gap_voxels") ok = get(x, name, k, &m.grounded_column_max_gap_voxels, err);
+        else if (k == "grounded_column_min_travel_m") ok = get(x, name, k, &m.grounded_column_min_travel_m, err);
+        else if (k == "grounded_column_travel_frames") ok = get(x, name, k, &m.grounded_column_travel_frames, err);
         else if (k == "unobserved_column_min_height_m") ok = get(x, name, k, &m.unobserved_column_min_height_m, err);
         else if (k == "unobserved_column_min_view_m") ok = get(x, name, k, &m.unobserved_column_min_view_m, err);
         else if (k == "dda_count_threshold") ok = get(x, name, k, &m.dda_count_threshold, err);

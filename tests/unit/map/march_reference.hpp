@@ -34,6 +34,14 @@ inline bool reference_may_continue_upward(const SlidingWindowMap& map, const Map
       (top.z + 1) * v <= road_z + p.unobserved_column_min_height_m)
     return false;
   if (!p.unobserved_requires_grounded_column) return true;
+  if (map.ring().size() >= 2) {  // standing still: no grounded test
+    const std::uint32_t newest = map.ring().size() - 1;
+    const std::uint32_t back = p.grounded_column_travel_frames < newest ? newest - p.grounded_column_travel_frames : 0u;
+    const Eigen::Vector3d d = map.ring().frame(newest).origin_m - map.ring().frame(back).origin_m;
+    if (std::hypot(d.x(), d.y()) < p.grounded_column_min_travel_m) return true;
+  } else if (p.grounded_column_min_travel_m > 0.0) {
+    return true;
+  }
   const std::int32_t foot = voxel_index(road_z + p.grounded_column_foot_m, 1.0 / v);
   std::int32_t last = top.z;
   for (std::int32_t z = top.z - 1; last > foot; --z) {

@@ -174,12 +174,12 @@ TEST(BeyondPaper, NoUnobservedVerdictOverAVehicleInTheNextLane) {
 
 TEST(BeyondPaper, NoUnobservedVerdictOverATreeCrownThatDoesNotStandOnTheGround) {
   // A tree crown 20 m east: leaves from 5.0 to 8.0 m above the road, nothing
-  // under them (the trunk is elsewhere). The +10.7 deg top beam reaches 5.7 m
-  // there, so the crown's top is never seen and rule (b) would call the space
-  // above it blocked. It does not stand on the ground (5 m of empty column under
-  // it, more than the 4-voxel gap the rule allows above the 2 m foot), so the
-  // ray over it stays LOS. A wall of the same seen height does stand on the
-  // ground: the facade test above keeps its verdict with the default params.
+  // under them (the trunk is elsewhere), passed at 1 m per frame. The +10.7 deg
+  // top beam reaches 5.7 m there, so the crown's top is never seen and rule (b)
+  // would call the space above it blocked. It does not stand on the ground (5 m
+  // of empty column under it, more than the 4-voxel gap the rule allows above
+  // the 2 m foot), so the ray over it stays LOS. A wall of the same seen height
+  // does stand on the ground: the facade test above keeps its verdict.
   Scene s;
   s.boxes.push_back({{20.0, -3.0, 5.0}, {22.0, 3.0, 8.0}});
   s.boxes.push_back({{-27.0, -60.0, 0.0}, {-25.0, 60.0, 40.0}});  // keeps the map's top high
@@ -187,12 +187,13 @@ TEST(BeyondPaper, NoUnobservedVerdictOverATreeCrownThatDoesNotStandOnTheGround) 
   floating_ok.unobserved_requires_grounded_column = false;
   MapParams high_foot;
   high_foot.grounded_column_foot_m = 5.5;  // the crown's underside is then "near enough" to the road
-  Fx fd{MapParams()}, ff(floating_ok), fh(high_foot);
+  Fx fd{MapParams()}, ff(floating_ok), fh(high_foot), standing{MapParams()};
   for (int i = 0; i < 20; ++i) {
-    const ScanFrame f = scan(s, Eigen::Vector3d(0, 0, 1.9), deg(90), pattern(), 0.1 * i);
+    const ScanFrame f = scan(s, Eigen::Vector3d(0, -10.0 + 1.0 * i, 1.9), deg(90), pattern(), 0.1 * i);
     fd.insert(f);
     ff.insert(f);
     fh.insert(f);
+    standing.insert(scan(s, Eigen::Vector3d(0, 0, 1.9), deg(90), pattern(), 0.1 * i));
   }
   const Eigen::Vector3d a(0, 0, 1.9);
   const Eigen::Vector3d u = enu_dir(deg(90), deg(25));  // over the crown at 11.2-12.2 m
@@ -207,6 +208,37 @@ TEST(BeyondPaper, NoUnobservedVerdictOverATreeCrownThatDoesNotStandOnTheGround) 
   dda_floating_ok.march_mode = MarchMode::kVoxelDda;
   EXPECT_EQ(RayMarcher(ff.map, dda_floating_ok).march(a, u).outcome, RayOutcome::kLikelyBlocked);
   EXPECT_EQ(RayMarcher(fd.map, dda).march(a, u).outcome, RayOutcome::kLos);
+  // Standing still the grounded test is not applied (a facade's foot may stay
+  // hidden from one place; next test): the crown's false alarm is kept there.
+  EXPECT_LT(standing.map.recent_travel_m(50), 5.0);
+  EXPECT_EQ(RayMarcher(standing.map).march(a, u).outcome, RayOutcome::kLikelyBlocked);
+}
+
+TEST(BeyondPaper, StandingStillAFacadeWhoseFootIsHiddenKeepsItsVerdict) {
+  // A 40 m facade 30 m east behind a row of tree crowns 10 m east (2.5-3.5 m
+  // up): from a car standing still, the crowns hide the facade from 3.7 to
+  // 6.7 m, and the top beam sees it again up to 7.5 m, so its column has a 3 m
+  // gap under the top and does not reach the ground. The grounded test would
+  // drop the facade's unobserved-space verdict; standing still it is not
+  // applied (grounded_column_min_travel_m), and the verdict stays. A building
+  // 80 m west keeps the map's top high.
+  Scene s;
+  s.boxes.push_back({{30.0, -80.0, 0.0}, {32.0, 80.0, 40.0}});
+  s.boxes.push_back({{10.0, -80.0, 2.5}, {10.5, 80.0, 3.5}});
+  s.boxes.push_back({{-80.0, -80.0, 0.0}, {-78.0, 80.0, 60.0}});
+  MapParams always;
+  always.grounded_column_min_travel_m = 0.0;
+  Fx fd{MapParams()}, fa(always);
+  for (int i = 0; i < 20; ++i) {
+    const ScanFrame f = scan(s, Eigen::Vector3d(0, 0, 1.9), deg(90), pattern(), 0.1 * i);
+    fd.insert(f);
+    fa.insert(f);
+  }
+  const Eigen::Vector3d a(0, 0, 1.9);
+  const Eigen::Vector3d u = enu_dir(deg(90), deg(18));  // over the crowns, meets the facade at 11.6 m
+  ASSERT_TRUE(s.blocked(a, u));
+  EXPECT_EQ(RayMarcher(fa.map).march(a, u).outcome, RayOutcome::kLos);  // the lost detection
+  EXPECT_EQ(RayMarcher(fd.map).march(a, u).outcome, RayOutcome::kLikelyBlocked);
 }
 
 TEST(BeyondPaper, NoUnobservedVerdictOverAVanAlongsideTwoLanesOver) {

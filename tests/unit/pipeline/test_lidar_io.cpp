@@ -207,6 +207,11 @@ TEST(PipelineConfig, ModeOverridesAndUnknownKeys) {
   EXPECT_FALSE(p.map.unobserved_requires_grounded_column);
   EXPECT_EQ(p.map.grounded_column_foot_m, 2.5);
   EXPECT_EQ(p.map.grounded_column_max_gap_voxels, 6u);
+  ASSERT_TRUE(parse_pipeline_config("map: {grounded_column_min_travel_m: 0, grounded_column_travel_frames: 20}\n",
+                                    "s.yaml", &p, &cap, &err))
+      << err.to_string();
+  EXPECT_EQ(p.map.grounded_column_min_travel_m, 0.0);
+  EXPECT_EQ(p.map.grounded_column_travel_frames, 20u);
   ASSERT_TRUE(parse_pipeline_config("map: {grounded_column_max_gap_voxels: 65}\n", "h.yaml", &p, &cap, &err));
   ASSERT_NE(map_params_problem(p.map), nullptr);
   EXPECT_NE(std::string(map_params_problem(p.map)).find("grounded_column_max_gap_voxels"), std::string::npos);
