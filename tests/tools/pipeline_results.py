@@ -26,6 +26,8 @@ import shutil
 import subprocess
 import sys
 
+SIM_EXTRA = []  # skyray sim arguments every simulation of this command gets (--stops N)
+
 MODES = [("skyray", []), ("paper", ["--mode", "paper"]), ("oracle", None), ("truthpose", []), ("delays", None),
          ("resonly", None)]
 
@@ -52,7 +54,8 @@ def ensure_observed_labels(sky, ds, preset, seed, duration_s):
         return
     tmp = ds + "-labels"
     shutil.rmtree(tmp, ignore_errors=True)
-    run([sky, "sim", preset, "--seed", seed, "--duration-s", str(duration_s), "--no-lidar", "--out", tmp], tmp + ".log")
+    run([sky, "sim", preset, "--seed", seed, "--duration-s", str(duration_s), "--no-lidar", "--out", tmp] + SIM_EXTRA,
+        tmp + ".log")
     with open(os.path.join(tmp, "truth", "nlos.csv")) as f1, open(os.path.join(ds, "truth", "nlos.csv")) as f2:
         if f1.read() != f2.read():
             sys.exit(f"pipeline_results: {ds}: the GNSS-only rerun gives other signals; resimulate the dataset")
@@ -67,7 +70,7 @@ def truth_pose_view(sky, ds, preset, seed, duration_s):
     view = ds + "-truthpose-view"
     if not os.path.exists(os.path.join(poses, "odom", "poses.tum")):
         run([sky, "sim", preset, "--seed", seed, "--duration-s", str(duration_s), "--no-lidar", "--no-gnss",
-             "--no-noise", "--out", poses], poses + ".log")
+             "--no-noise", "--out", poses] + SIM_EXTRA, poses + ".log")
     shutil.rmtree(view, ignore_errors=True)
     os.makedirs(view)
     for d in ("gnss", "lidar", "truth", "sim"):
@@ -127,10 +130,15 @@ def main():
     ap.add_argument("--out", default="-")
     ap.add_argument("--keep-datasets", action="store_true")
     ap.add_argument("--modes", default="skyray,paper,oracle,truthpose,delays,resonly")
+    ap.add_argument("--stops", type=int, default=0,
+                    help="skyray sim --stops N: N standstills of 20 s per drive (the datasets are named ...-stopsN)")
     ap.add_argument("--config", default=None,
                     help="params.yaml given to every skyray run (a parameter sweep: use its own --work, "
                          "runs are cached by their output folder)")
     a = ap.parse_args()
+    if a.stops:
+        SIM_EXTRA.extend(["--stops", str(a.stops)])
+    tag = f"-stops{a.stops}" if a.stops else ""
     modes = [m for m in MODES if m[0] in a.modes.split(",")]
     sky = os.path.abspath(os.path.join(a.build, "skyray"))
     work = os.path.abspath(a.work or os.path.join(a.build, "pipeline_eval"))
@@ -140,13 +148,14 @@ def main():
         per = {m: [] for m, _ in modes}
         rows = []
         for seed in a.seeds.split(","):
-            ds = os.path.join(work, f"{preset}-s{seed}-{a.duration_s}s")
+            ds = os.path.join(work, f"{preset}-s{seed}-{a.duration_s}s{tag}")
             if not os.path.exists(os.path.join(ds, "dataset.yaml")):
-                run([sky, "sim", preset, "--seed", seed, "--duration-s", str(a.duration_s), "--out", ds], ds + ".sim.log")
+                run([sky, "sim", preset, "--seed", seed, "--duration-s", str(a.duration_s), "--out", ds] + SIM_EXTRA,
+                    ds + ".sim.log")
             ensure_observed_labels(sky, ds, preset, seed, a.duration_s)
             for mode, extra in modes:
                 if extra is None and mode == "resonly":
-                    extra = ["--nlos-oracle", all_los_labels(ds, os.path.join(work, f"{preset}-s{seed}-{a.duration_s}s"))]
+                    extra = ["--nlos-oracle", all_los_labels(ds, os.path.join(work, f"{preset}-s{seed}-{a.duration_s}s{tag}"))]
                 elif extra is None:
                     extra = ["--nlos-oracle", os.path.join(ds, "truth", "nlos.csv")]
                     if mode == "delays":
@@ -154,7 +163,7 @@ def main():
                 if a.config:
                     extra = extra + ["--config", os.path.abspath(a.config)]
                 src = truth_pose_view(sky, ds, preset, seed, a.duration_s) if mode == "truthpose" else ds
-                rep = evaluate(sky, src, os.path.join(work, f"{preset}-s{seed}-{a.duration_s}s-{mode}"), extra)
+                rep = evaluate(sky, src, os.path.join(work, f"{preset}-s{seed}-{a.duration_s}s{tag}-{mode}"), extra)
                 per[mode].append(rep)
                 m = rep["methods"]
                 w, c = m["wls"], m["cr-wls"]
@@ -181,7 +190,8 @@ def main():
             if not a.keep_datasets:
                 for d in (ds, ds + "-poses", ds + "-truthpose-view"):
                     shutil.rmtree(d, ignore_errors=True)
-        lines.append(f"### `{preset}`, {a.duration_s} s, seeds {a.seeds}")
+        stops = f", {a.stops} stops of 20 s" if a.stops else ""
+        lines.append(f"### `{preset}`, {a.duration_s} s{stops}, seeds {a.seeds}")
         lines.append("")
         lines.append("| seed | run | WLS mean | R-WLS mean | CR-WLS mean | CR/WLS | WLS median | CR-WLS median | "
                      "CR/WLS median | avail. | map det. / FA 0-30° | map det. / FA 30-60° | map det. / FA 60-90° | "
