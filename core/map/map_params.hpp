@@ -94,6 +94,13 @@ struct MapParams {
   /// through the lane before this one, typically the roof and rear of a bus
   /// ahead, which no later beam can carve (the LiDAR looks at most ~11 deg up) [m].
   double ego_sweep_top_m = 4.5;
+  /// ... and this far to either side of the LiDAR (LiDAR frame y; at least the
+  /// ego box's own width). The vehicle that drove the lane before this one may
+  /// be wider than the ego box and further to one side of the lane: a bus
+  /// (2.55 m wide, half 1.28 m) 0.5 m off the car's line leaves the top of its
+  /// side up to 1.8 m beside the LiDAR; a 3.5 m lane is 1.75 m each side of
+  /// its centre. docs/map.md "(a) Free-space carving" has the measurements [m].
+  double ego_sweep_half_width_m = 1.8;
   /// Transient returns: a voxel hit by one short run of frames (span < transient_max_span_frames)
   /// and by none of the transient_delay_frames frames after it is retired like a carved
   /// one. A bus driving ahead leaves such a trail right above the ego's later path,

@@ -156,7 +156,11 @@ const char* map_params_problem(const MapParams& p) {
   if (!(p.step_m > 0.0)) return "map.step_m must be > 0";
   if (!(p.max_distance_m > 0.0)) return "map.max_distance_m must be > 0";
   if (!(p.azimuth_res_deg > 0.0)) return "map.azimuth_res_deg must be > 0";
+  if (!(p.specular_tolerance_deg > 0.0 && p.specular_tolerance_deg <= 90.0))
+    return "map.specular_tolerance_deg must be in (0, 90] deg";
   if (p.max_probe == 0) return "map.max_probe must be > 0";
+  if (!(p.ego_sweep_half_width_m >= 0.0 && p.ego_sweep_half_width_m <= 5.0))
+    return "map.ego_sweep_half_width_m must be in [0, 5] m";
   if (!(p.max_load > 0.0 && p.max_load <= 1.0)) return "map.max_load must be in (0, 1]";
   // (b) knobs: NaN would silently switch a rule off (every comparison false).
   if (!(p.fov_top_margin_voxels >= 0.0 && p.fov_top_margin_voxels <= 64.0)) {
@@ -566,13 +570,20 @@ double SlidingWindowMap::recent_travel_m(std::uint32_t frames) const {
 void SlidingWindowMap::carve_ego_box(const Eigen::Matrix3d& r, const Eigen::Vector3d& t, std::uint32_t seq) {
   // Voxels whose centre lies inside the oriented ego box (the vehicle's own
   // volume) are free space at this pose: the car is physically there.
-  const Eigen::Vector3d lo_l(params_.ego_min_x_m, params_.ego_min_y_m, params_.ego_min_z_m);
+  // Two boxes in L: the vehicle itself, and the column swept above it (up to
+  // ego_sweep_top_m over the road, ego_sweep_half_width_m to either side).
   const double top_l = std::fmax(params_.ego_max_z_m, params_.ego_sweep_top_m - params_.lidar_height_m);
+  const Eigen::Vector3d lo_l(params_.ego_min_x_m, params_.ego_min_y_m, params_.ego_min_z_m);
   const Eigen::Vector3d hi_l(params_.ego_max_x_m, params_.ego_max_y_m, top_l);
+  const Eigen::Vector3d col_lo_l(params_.ego_min_x_m, std::fmin(params_.ego_min_y_m, -params_.ego_sweep_half_width_m),
+                                 params_.ego_max_z_m);
+  const Eigen::Vector3d col_hi_l(params_.ego_max_x_m, std::fmax(params_.ego_max_y_m, params_.ego_sweep_half_width_m),
+                                 top_l);
+  const Eigen::Vector3d all_lo_l = lo_l.cwiseMin(col_lo_l), all_hi_l = hi_l.cwiseMax(col_hi_l);
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
   for (int c = 0; c < 8; ++c) {
-    const Eigen::Vector3d corner((c & 1) ? hi_l.x() : lo_l.x(), (c & 2) ? hi_l.y() : lo_l.y(),
-                                 (c & 4) ? hi_l.z() : lo_l.z());
+    const Eigen::Vector3d corner((c & 1) ? all_hi_l.x() : all_lo_l.x(), (c & 2) ? all_hi_l.y() : all_lo_l.y(),
+                                 (c & 4) ? all_hi_l.z() : all_lo_l.z());
     const Eigen::Vector3d m = r * corner + t;
     lo = lo.cwiseMin(m);
     hi = hi.cwiseMax(m);
@@ -585,7 +596,9 @@ void SlidingWindowMap::carve_ego_box(const Eigen::Matrix3d& r, const Eigen::Vect
         const VoxelKey k{x, y, z};
         if (!grid_.brick_occupied(k)) continue;
         const Eigen::Vector3d c_l = r.transpose() * (Eigen::Vector3d((x + 0.5) * v, (y + 0.5) * v, (z + 0.5) * v) - t);
-        if ((c_l.array() >= lo_l.array()).all() && (c_l.array() <= hi_l.array()).all()) grid_.carve(k, seq);
+        const bool in_box = (c_l.array() >= lo_l.array()).all() && (c_l.array() <= hi_l.array()).all();
+        const bool in_column = (c_l.array() >= col_lo_l.array()).all() && (c_l.array() <= col_hi_l.array()).all();
+        if (in_box || in_column) grid_.carve(k, seq);
       }
     }
   }

@@ -93,6 +93,7 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
         else if (k == "carve_frame_stride") ok = get(x, name, k, &m.carve_frame_stride, err);
         else if (k == "carve_ego_volume") ok = get(x, name, k, &m.carve_ego_volume, err);
         else if (k == "ego_sweep_top_m") ok = get(x, name, k, &m.ego_sweep_top_m, err);
+        else if (k == "ego_sweep_half_width_m") ok = get(x, name, k, &m.ego_sweep_half_width_m, err);
         else if (k == "fov_marks_observed_top") ok = get(x, name, k, &m.fov_marks_observed_top, err);
         else if (k == "fov_top_margin_voxels") ok = get(x, name, k, &m.fov_top_margin_voxels, err);
         else if (k == "unobserved_min_distance_m") ok = get(x, name, k, &m.unobserved_min_distance_m, err);
@@ -122,6 +123,8 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
         else if (k == "max_point_time_s") ok = get(x, name, k, &m.max_point_time_s, err);
         else if (k == "unobserved_outcome") ok = get(x, name, k, &m.unobserved_outcome, err);
         else if (k == "require_facing") ok = get(x, name, k, &m.require_facing, err);
+        else if (k == "specular_tolerance_deg") ok = get(x, name, k, &m.specular_tolerance_deg, err);
+        else if (k == "specular_min_points") ok = get(x, name, k, &m.specular_min_points, err);
         else if (k == "reflector_rule" || k == "delay_model") {
           std::string s;
           ok = get(x, name, k, &s, err);

@@ -95,6 +95,37 @@ TEST(BeyondPaper, EgoSweepClearsABusRoofAboveThePathButNotAGantry) {
   EXPECT_EQ(RayMarcher(fs.map).march(at_gantry, up).outcome, RayOutcome::kNlos);  // the gantry stays
 }
 
+TEST(BeyondPaper, EgoSweepClearsTheSideOfABusThatDroveTheLaneButNotATruckBeside) {
+  // A bus (2.55 m wide) that drove this lane before the car left the top of
+  // its left side 1.4 m beside the car's later path, 2.9-4.4 m above the road:
+  // just outside the ego box (+-1.2 m), and too steeply up for any later beam.
+  // The swept column reaches ego_sweep_half_width_m to each side; a truck
+  // parked 2.6 m beside the path stays.
+  MapParams wide;
+  wide.carving = false;  // only the ego-volume rule
+  wide.ego_sweep_half_width_m = 1.8;
+  MapParams narrow = wide;
+  narrow.ego_sweep_half_width_m = 1.2;  // the ego box's own width
+  Fx fw(wide), fn(narrow);
+  std::vector<Eigen::Vector3d> pts;
+  for (double x = 4.0; x <= 6.0; x += 0.05) {
+    for (double z = 2.9; z <= 4.4; z += 0.05) pts.emplace_back(x, 1.4, z);  // bus side, upper part
+    for (double z = 2.9; z <= 3.8; z += 0.05) pts.emplace_back(x, 2.6, z);  // truck box top
+  }
+  for (Fx* f : {&fw, &fn}) f->insert(frame_from_world(pts, Eigen::Vector3d(0, 0, 1.9)));
+  const Eigen::Vector3d at(5.0, 0.0, 1.9);
+  const Eigen::Vector3d to_bus = enu_dir(deg(0), deg(60));    // crosses y = 1.4 m at 4.3 m
+  const Eigen::Vector3d to_truck = enu_dir(deg(0), deg(30));  // crosses y = 2.6 m at 3.4 m
+  EXPECT_EQ(RayMarcher(fw.map).march(at, to_bus).outcome, RayOutcome::kNlos);
+  for (Fx* f : {&fw, &fn}) f->insert(frame_from_world({}, at));  // the car drives there
+  EXPECT_EQ(RayMarcher(fw.map).march(at, to_bus).outcome, RayOutcome::kLos);   // cleared
+  EXPECT_EQ(RayMarcher(fn.map).march(at, to_bus).outcome, RayOutcome::kNlos);  // outside the narrow column
+  EXPECT_EQ(RayMarcher(fw.map).march(at, to_truck).outcome, RayOutcome::kNlos);  // the truck stays
+  MapParams bad = wide;
+  bad.ego_sweep_half_width_m = std::nan("");
+  EXPECT_NE(map_params_problem(bad), nullptr);
+}
+
 TEST(BeyondPaper, UnobservedSpaceAboveATallFacadeIsLikelyBlocked) {
   // 40 m facade 10 m east; the LiDAR (+10.7 deg top beam) sees it up to ~5-8 m from these positions.
   Scene tall, low;

@@ -216,6 +216,16 @@ TEST(PipelineConfig, ModeOverridesAndUnknownKeys) {
   ASSERT_NE(map_params_problem(p.map), nullptr);
   EXPECT_NE(std::string(map_params_problem(p.map)).find("grounded_column_max_gap_voxels"), std::string::npos);
   p.map.grounded_column_max_gap_voxels = 4;
+  ASSERT_TRUE(parse_pipeline_config("map: {specular_tolerance_deg: 7.5, specular_min_points: 9}\n", "c.yaml", &p, &cap,
+                                    &err))
+      << err.to_string();
+  EXPECT_EQ(p.map.specular_tolerance_deg, 7.5);
+  EXPECT_EQ(p.map.specular_min_points, 9u);
+  EXPECT_EQ(map_params_problem(p.map), nullptr);
+  ASSERT_TRUE(parse_pipeline_config("map: {specular_tolerance_deg: .nan}\n", "n.yaml", &p, &cap, &err));
+  ASSERT_NE(map_params_problem(p.map), nullptr);  // NaN would silently reject every reflector
+  EXPECT_NE(std::string(map_params_problem(p.map)).find("specular_tolerance_deg"), std::string::npos);
+  p.map.specular_tolerance_deg = 5.0;
   ASSERT_TRUE(parse_pipeline_config("map: {max_point_time_s: 2}\n", "t.yaml", &p, &cap, &err));
   ASSERT_NE(map_params_problem(p.map), nullptr);  // what skyray run reports before it starts
   EXPECT_NE(std::string(map_params_problem(p.map)).find("max_point_time_s"), std::string::npos);
