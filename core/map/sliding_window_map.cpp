@@ -580,6 +580,9 @@ void SlidingWindowMap::carve_ego_box(const Eigen::Matrix3d& r, const Eigen::Vect
   const Eigen::Vector3d col_hi_l(params_.ego_max_x_m, std::fmax(params_.ego_max_y_m, params_.ego_sweep_half_width_m),
                                  top_l);
   const Eigen::Vector3d all_lo_l = lo_l.cwiseMin(col_lo_l), all_hi_l = hi_l.cwiseMax(col_hi_l);
+  const auto inside = [](const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
+  };
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = Eigen::Vector3d::Constant(-1e300);
   for (int c = 0; c < 8; ++c) {
     const Eigen::Vector3d corner((c & 1) ? all_hi_l.x() : all_lo_l.x(), (c & 2) ? all_hi_l.y() : all_lo_l.y(),
@@ -596,9 +599,7 @@ void SlidingWindowMap::carve_ego_box(const Eigen::Matrix3d& r, const Eigen::Vect
         const VoxelKey k{x, y, z};
         if (!grid_.brick_occupied(k)) continue;
         const Eigen::Vector3d c_l = r.transpose() * (Eigen::Vector3d((x + 0.5) * v, (y + 0.5) * v, (z + 0.5) * v) - t);
-        const bool in_box = (c_l.array() >= lo_l.array()).all() && (c_l.array() <= hi_l.array()).all();
-        const bool in_column = (c_l.array() >= col_lo_l.array()).all() && (c_l.array() <= col_hi_l.array()).all();
-        if (in_box || in_column) grid_.carve(k, seq);
+        if (inside(c_l, lo_l, hi_l) || inside(c_l, col_lo_l, col_hi_l)) grid_.carve(k, seq);
       }
     }
   }
