@@ -80,6 +80,24 @@ struct MapParams {
   DelayModel delay_model = DelayModel::kGeneral;
   double specular_tolerance_deg = 5.0;  ///< mirrored satellite ray vs. ray to the antenna [deg]
   std::uint32_t specular_min_points = 6;  ///< plane fit needs this many points in the 3x3x3 block
+  /// Beyond the paper (d): a sweep ray of Alg. 3 that enters never-observed space
+  /// right above an occupied column ((b)'s "likely blocked") meets the upward
+  /// continuation of that column's wall. The plane fitted at the column's top
+  /// voxel, if within extended_wall_max_tilt_deg of vertical, is intersected with
+  /// the sweep ray; the intersection is a candidate like a seen point (clearance
+  /// march, specular check against that plane) and is marked extended_wall. The
+  /// pipeline weighs and gates such corrections (PipelineParams::extended_wall_*).
+  bool reflector_extends_walls = false;
+  double extended_wall_max_tilt_deg = 10.0;  ///< [deg]
+  /// The sweep looks this many voxels (20 m at 0.5 m) below a step for the wall's
+  /// top, and above the window's highest voxel by as much; detection keeps
+  /// unobserved_column_depth. 20 / 40 / 80 gave `medium` CR/WLS 0.290 / 0.287 /
+  /// 0.291, `deep` unchanged (docs/pipeline.md "Extended walls") [-].
+  std::uint32_t extended_wall_depth_voxels = 40;
+  /// With (b): a climbing ray stops at the window's top plus unobserved_column_depth
+  /// instead of at the top. Off for detection (medium's false alarms at 0-30 deg
+  /// went 15 -> 47 % with it and a 40-voxel depth); the sweep of (d) sets it.
+  bool unobserved_above_map_top = false;
   // --- beyond the paper (a): free-space carving -------------------------------
   bool carving = true;              ///< beams clear the occupied voxels they pass
   double carve_margin_m = 1.0;      ///< stop carving this far before a beam's return [m]

@@ -258,10 +258,13 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
   const double step = prm.step_m;
   // The block of a step point p starts at floor(p/v - off); once that exceeds
   // the top voxel and the ray climbs, nothing can be found any more.
-  const double top_z_m = (static_cast<double>(g.top_z_index()) + 2.0) * v;
   const bool climbing = u.z() >= 0.0;
   const auto n_steps = static_cast<std::uint32_t>(std::floor((prm.max_distance_m - start_m) / step)) + 1u;
   const bool unobs = prm.unobserved_outcome && climbing;
+  const double top_z_m =
+      (static_cast<double>(g.top_z_index()) + 2.0 +
+       (unobs && prm.unobserved_above_map_top ? static_cast<double>(prm.unobserved_column_depth) : 0.0)) *
+      v;
   const double hz = std::sqrt(u.x() * u.x() + u.y() * u.y());  // horizontal share of a step
   // Block base: floor(p/v - 1/2) for 2x2x2, floor(p/v) - 1 for 3x3x3.
   const double off = NB == 3 ? 1.0 : 0.5;

@@ -19,16 +19,13 @@ double nlos_delay_m(const Eigen::Vector3d& p_rel, const Eigen::Vector3d& u_sat, 
 
 namespace {
 
-/// Specular check (c): mirror the incoming travel direction -u about the local
-/// plane at P and compare it with the direction from P to the antenna.
-void specular_check(const SlidingWindowMap& map, const MapParams& prm, const Eigen::Vector3d& antenna,
-                    const Eigen::Vector3d& u_sat, ReflectorCandidate* c) {
-  const double v = prm.voxel_size_m;
-  const double inv = 1.0 / v;
-  const Eigen::Vector3d& p = c->point_m;
-  const VoxelKey pk{voxel_index(p.x(), inv), voxel_index(p.y(), inv), voxel_index(p.z(), inv)};
-  const LocalPlane pl = fit_local_plane(map.grid(), pk, v, prm.specular_min_points);
+/// Specular check (c) against a fitted plane: mirror the incoming travel
+/// direction -u about the plane at P and compare it with the direction from P
+/// to the antenna.
+void specular_check_plane(const LocalPlane& pl, const MapParams& prm, const Eigen::Vector3d& antenna,
+                          const Eigen::Vector3d& u_sat, ReflectorCandidate* c) {
   if (!pl.valid) return;
+  const Eigen::Vector3d& p = c->point_m;
   Eigen::Vector3d nrm = pl.normal;
   const Eigen::Vector3d to_ant = (antenna - p).normalized();
   if (nrm.dot(to_ant) < 0.0) nrm = -nrm;  // face toward the antenna
@@ -37,6 +34,50 @@ void specular_check(const SlidingWindowMap& map, const MapParams& prm, const Eig
   const double cosang = d_out.dot(to_ant);
   c->mirror_error_deg = std::acos(std::fmax(-1.0, std::fmin(1.0, cosang))) * kRadToDeg;
   c->specular_ok = nrm.dot(u_sat) > 0.0 && cosang >= std::cos(prm.specular_tolerance_deg * kDegToRad);
+}
+
+/// Specular check (c) with the local plane of the map around P.
+void specular_check(const SlidingWindowMap& map, const MapParams& prm, const Eigen::Vector3d& antenna,
+                    const Eigen::Vector3d& u_sat, ReflectorCandidate* c) {
+  const double v = prm.voxel_size_m;
+  const double inv = 1.0 / v;
+  const Eigen::Vector3d& p = c->point_m;
+  const VoxelKey pk{voxel_index(p.x(), inv), voxel_index(p.y(), inv), voxel_index(p.z(), inv)};
+  specular_check_plane(fit_local_plane(map.grid(), pk, v, prm.specular_min_points), prm, antenna, u_sat, c);
+}
+
+/// Beyond-paper (d): where a sweep ray entered never-observed space above an
+/// occupied column (rule (b)), the wall under it is taken to continue upward.
+/// Its plane is fitted at the column's top voxel (at most the sweep's column
+/// depth, extended_wall_depth_voxels, below the step point), must be within
+/// extended_wall_max_tilt_deg of vertical, and is intersected with the
+/// sweep ray; the intersection must lie within the march's resolution of the
+/// step point that raised the verdict. Returns false when any of it fails.
+bool extended_wall_hit(const SlidingWindowMap& map, const MapParams& prm, const Eigen::Vector3d& antenna,
+                       const Eigen::Vector3d& dir, const Eigen::Vector3d& up, const MarchResult& hit,
+                       Eigen::Vector3d* p_out, LocalPlane* plane) {
+  const double v = prm.voxel_size_m;
+  const double inv = 1.0 / v;
+  const Eigen::Vector3d& s = hit.blocking_point_m;
+  VoxelKey k{voxel_index(s.x(), inv), voxel_index(s.y(), inv), voxel_index(s.z(), inv)};
+  const std::int32_t z_end = k.z - static_cast<std::int32_t>(prm.unobserved_column_depth);
+  bool found = false;
+  for (--k.z; k.z >= z_end; --k.z) {
+    if (map.grid().effective_count(k) > 0) {
+      found = true;
+      break;
+    }
+  }
+  if (!found) return false;
+  const LocalPlane pl = fit_local_plane(map.grid(), k, v, prm.specular_min_points);
+  if (!pl.valid || std::fabs(pl.normal.dot(up)) > std::sin(prm.extended_wall_max_tilt_deg * kDegToRad)) return false;
+  const double den = pl.normal.dot(dir);
+  if (std::fabs(den) < 1e-3) return false;  // the ray runs along the wall
+  const double t = pl.normal.dot(pl.centroid_m - antenna) / den;
+  if (!(t > 0.0) || std::fabs(t - hit.distance_m) > prm.step_m + 2.0 * v) return false;
+  *p_out = antenna + t * dir;
+  *plane = pl;
+  return true;
 }
 
 }  // namespace
@@ -52,6 +93,7 @@ ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowM
     return res;
   }
   const Eigen::Vector3d u_sat = (r_map_enu * enu_direction(sat_az_rad, sat_el_rad)).normalized();
+  const Eigen::Vector3d up_map = r_map_enu.col(2).normalized();  // ENU up in the map frame
   const auto n_az = static_cast<std::uint32_t>(std::ceil(360.0 / prm.azimuth_res_deg - 1e-9));
   // Without a candidate span only the winner matters, so work that cannot
   // change it is pruned: a sweep ray stops once its blocking point can no
@@ -61,7 +103,16 @@ ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowM
   const bool keep_all = !out.empty();
   const double reach_m = 2.0 * std::sqrt(3.0) * prm.voxel_size_m;
   const bool fit_each = keep_all || prm.reflector_rule == ReflectorRule::kSpecular;
-  RayMarcher sweep(map, prm);  // one copy of the parameters; D_thres shortened per ray below
+  // One copy of the parameters; D_thres shortened per ray below. With (d) the
+  // sweep looks deeper for the wall under unobserved space than detection does
+  // (and above the window's top): it only proposes candidates, each of which
+  // must still pass the clearance march and the specular check.
+  MapParams sweep_prm = prm;
+  if (prm.reflector_extends_walls) {
+    sweep_prm.unobserved_column_depth = prm.extended_wall_depth_voxels;
+    sweep_prm.unobserved_above_map_top = true;
+  }
+  RayMarcher sweep(map, sweep_prm);
   double best_d = 1e300;
   std::uint32_t best_i = 0;
   // Ties go to the lower azimuth index, so the visiting order below cannot change the winner.
@@ -75,9 +126,16 @@ ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowM
     const bool prune = !keep_all && res.found && best_d + reach_m < prm.max_distance_m;
     sweep.set_max_distance_m(prune ? best_d + reach_m : prm.max_distance_m);
     const MarchResult hit = sweep.march_from(antenna, dir, prm.start_offset_m, prm.march_mode, {});
-    if (hit.outcome != RayOutcome::kNlos) return;
+    Eigen::Vector3d p = hit.blocking_point_m;
+    LocalPlane wall;
+    bool extended = false;
+    if (hit.outcome == RayOutcome::kLikelyBlocked && prm.reflector_extends_walls) {
+      extended = extended_wall_hit(map, sweep_prm, antenna, dir, up_map, hit, &p, &wall);
+      if (!extended) return;
+    } else if (hit.outcome != RayOutcome::kNlos) {
+      return;
+    }
     ++res.blocked_rays;
-    const Eigen::Vector3d p = hit.blocking_point_m;
     const double dist = (p - antenna).norm();
     if (!keep_all && !beats_best(dist, i)) return;  // cannot win
     const MarchResult up = marcher.march_from(p + prm.clearance_offset_m * u_sat, u_sat, 0.0, prm.march_mode, {});
@@ -89,7 +147,12 @@ ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowM
     c.point_m = p;
     c.distance_m = dist;
     c.delay_m = nlos_delay_m(p - antenna, u_sat, sat_el_rad, prm.delay_model);
-    if (fit_each) specular_check(map, prm, antenna, u_sat, &c);
+    if (extended) {
+      specular_check_plane(wall, prm, antenna, u_sat, &c);
+      c.extended_wall = true;
+    } else if (fit_each) {
+      specular_check(map, prm, antenna, u_sat, &c);
+    }
     if (res.candidates_written < out.size()) out[res.candidates_written++] = c;
     if (prm.reflector_rule == ReflectorRule::kSpecular && !c.specular_ok) {
       ++res.specular_rejected;
@@ -113,7 +176,7 @@ ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowM
       if (i % kCoarse != 0) visit(i);
     }
   }
-  if (res.found && !fit_each) specular_check(map, prm, antenna, u_sat, &res.best);
+  if (res.found && !fit_each && !res.best.extended_wall) specular_check(map, prm, antenna, u_sat, &res.best);
   return res;
 }
 

@@ -24,6 +24,7 @@ struct ReflectorCandidate {
   double delay_m = 0.0;
   bool specular_ok = false;
   double mirror_error_deg = 180.0;
+  bool extended_wall = false;  ///< P lies on a wall extended upward into unobserved space (beyond-paper (d))
 };
 
 struct ReflectorResult {

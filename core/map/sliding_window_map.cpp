@@ -159,6 +159,13 @@ const char* map_params_problem(const MapParams& p) {
   if (!(p.specular_tolerance_deg > 0.0 && p.specular_tolerance_deg <= 90.0))
     return "map.specular_tolerance_deg must be in (0, 90] deg";
   if (p.max_probe == 0) return "map.max_probe must be > 0";
+  // Column walks are bounded by these depths (a huge one would walk for minutes per ray).
+  if (!(p.unobserved_column_depth >= 1 && p.unobserved_column_depth <= 256))
+    return "map.unobserved_column_depth must be in [1, 256] voxels";
+  if (!(p.extended_wall_depth_voxels >= 1 && p.extended_wall_depth_voxels <= 256))
+    return "map.extended_wall_depth_voxels must be in [1, 256] voxels";
+  if (!(p.extended_wall_max_tilt_deg >= 0.0 && p.extended_wall_max_tilt_deg <= 45.0))
+    return "map.extended_wall_max_tilt_deg must be in [0, 45] deg";
   if (!(p.ego_sweep_half_width_m >= 0.0 && p.ego_sweep_half_width_m <= 5.0))
     return "map.ego_sweep_half_width_m must be in [0, 5] m";
   if (!(p.max_load > 0.0 && p.max_load <= 1.0)) return "map.max_load must be in (0, 1]";

@@ -27,6 +27,6 @@ constexpr const char* method_name(Method m) {
 }
 
 /// The solver adjustment of one measurement under a method.
-MeasurementAdjust method_adjust(Method m, SatClass cls, double delay_m, double k_w);
+MeasurementAdjust method_adjust(Method m, SatClass cls, double delay_m, double k_w, double corrected_scale = 1.0);
 
 }  // namespace skyray

@@ -23,6 +23,7 @@ RayVerdict classify_blocked(const RayMarcher& marcher, const SlidingWindowMap& m
     v.cls = SatClass::kNlosCorrected;
     v.has_delay = true;
     v.delay_m = r.best.delay_m;
+    v.extended_wall = r.best.extended_wall;
   }
   return v;
 }

@@ -18,6 +18,7 @@ struct RayVerdict {
   bool has_delay = false;
   double delay_m = 0.0;        ///< estimated NLOS delay, when has_delay
   double block_distance_m = 0.0;
+  bool extended_wall = false;  ///< the reflector lies on a wall extended into unobserved space (map (d))
 };
 
 /// Full decision from the map (march, then reflector search when blocked).

@@ -10,6 +10,8 @@ namespace skyray {
 
 const char* pipeline_params_problem(const PipelineParams& p) {
   if (!(p.k_w > 0.0 && p.k_w <= 1.0)) return "k_w must be in (0, 1]";
+  if (!(p.extended_wall_weight > 0.0 && p.extended_wall_weight <= 1.0)) return "extended_wall_weight must be in (0, 1]";
+  if (p.extended_wall_min_usable < 0) return "extended_wall_min_usable must be >= 0";
   if (!(p.max_delay_m > 0.0)) return "max_delay_m must be > 0";
   if (!(p.los_residual_limit_m >= 0.0 && std::isfinite(p.los_residual_limit_m)))
     return "los_residual_limit_m must be >= 0 (0 = off)";
@@ -165,9 +167,26 @@ void NlosPipeline::classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx
     v.outcome = r.outcome;
     v.has_delay = r.has_delay;
     v.delay_m = r.delay_m;
+    v.extended_wall = r.extended_wall;
     if (is_nlos(v.cls)) ++out->n_nlos;
     if (v.cls == SatClass::kNlosCorrected) ++out->n_corrected;
   }
+  demote_extended_wall_corrections(out, params_.extended_wall_min_usable);
+}
+
+int demote_extended_wall_corrections(EpochOutput* out, int min_usable) {
+  if (out->n_usable >= min_usable) return 0;
+  int demoted = 0;
+  for (int i = 0; i < out->n; ++i) {
+    SatVerdict& v = out->sats[i];
+    if (v.cls != SatClass::kNlosCorrected || !v.extended_wall) continue;
+    v.cls = SatClass::kNlosDeweighted;
+    v.has_delay = false;
+    v.delay_m = 0.0;
+    --out->n_corrected;
+    ++demoted;
+  }
+  return demoted;
 }
 
 Status NlosPipeline::process_epoch(const ObsEpoch& epoch, const NavView& nav, Span<const OracleLabel> oracle,
@@ -289,7 +308,8 @@ void NlosPipeline::validate_corrections(const ObsEpoch& epoch, const NavView& na
 
 void NlosPipeline::solve_method(Method m, const ObsEpoch& epoch, const NavView& nav, EpochOutput* out) {
   const std::size_t n = static_cast<std::size_t>(out->n);
-  for (std::size_t i = 0; i < n; ++i) adjust_[i] = method_adjust(m, out->sats[i].cls, out->sats[i].delay_m, params_.k_w);
+  for (std::size_t i = 0; i < n; ++i) adjust_[i] = method_adjust(m, out->sats[i].cls, out->sats[i].delay_m, params_.k_w,
+                                                           out->sats[i].extended_wall ? params_.extended_wall_weight : 1.0);
   const int k = static_cast<int>(m);
   solvers_[k].solve(epoch, nav, Span<const MeasurementAdjust>(adjust_, n), &out->sol[k]);
 }

@@ -54,6 +54,7 @@ struct SatVerdict {
   /// Called NLOS (de-weighted) by the map, LOS by the CR-WLS leave-one-out residual
   /// (PipelineParams::nlos_clear_residual_m): cls became kLos.
   bool residual_cleared = false;
+  bool extended_wall = false;  ///< the correction's reflector lies on a wall extended into unobserved space (map (d))
   double weight[kNumMethods] = {0, 0, 0, 0};  ///< weight used by each method (0 = not used)
 };
 
@@ -87,6 +88,12 @@ struct EpochOutput {
 /// Why init() would refuse these parameters (the field, `map.` fields
 /// included, and its valid range), or nullptr when they are valid.
 const char* pipeline_params_problem(const PipelineParams& params);
+
+/// A correction from an extended wall (map (d)) is a hypothesis about space the
+/// LiDAR never saw: in an epoch with fewer than min_usable usable satellites,
+/// where a wrong delay moves the fix unchecked, such a satellite is de-weighted
+/// instead (PipelineParams::extended_wall_min_usable). Returns how many were.
+int demote_extended_wall_corrections(EpochOutput* out, int min_usable);
 
 class NlosPipeline {
  public:

@@ -20,6 +20,19 @@ struct PipelineParams {
   /// Weight factor of a de-weighted NLOS measurement (paper eq. 11, K_w). The
   /// paper's (and Wen's code's) 0.75 is the paper preset's; skyray_mode() sets 0.1.
   double k_w = 0.75;
+  /// Weight scale of a correction whose reflector is a wall extended into
+  /// unobserved space (MapParams::reflector_extends_walls, docs/map.md (d)): a
+  /// hypothesis about space the LiDAR never saw, so the range keeps the weight of
+  /// a de-weighted NLOS (skyray's K_w) and only loses the delay the hypothesis
+  /// explains. At full weight such corrections made `medium` worse (CR/WLS 0.310
+  /// -> 0.327, session 6: a quarter of them are 5-80 m off); at 0.1 they take it
+  /// 0.309 -> 0.287 (docs/pipeline.md "Extended walls") [-].
+  double extended_wall_weight = 0.1;
+  /// ... and made only in epochs with at least this many usable satellites (the
+  /// redundancy los_residual_min_used asks for); below it the satellite is
+  /// de-weighted instead: with 5-7 satellites a wrong delay moves the fix
+  /// unchecked (`deep`, 3 seeds: CR/WLS 0.971 -> 0.991 without this gate, 0.971 with it) [-].
+  int extended_wall_min_usable = 8;
   /// Attitude/pose interpolation: extrapolating farther than this is reported [s]
   /// (dataset-format.md "says so when it must extrapolate more than 0.1 s").
   double max_extrapolation_s = 0.1;
@@ -77,6 +90,7 @@ struct PipelineParams {
     PipelineParams p;
     p.mode = PipelineMode::kSkyray;
     p.map.reflector_rule = ReflectorRule::kSpecular;
+    p.map.reflector_extends_walls = true;  // map (d); weighted and gated by extended_wall_*
     p.spp.weighting = WeightingMode::kGoGps;
     p.spp.gate = GateMode::kNone;
     p.spp.gogps = GoGpsParams::wen_rwls();

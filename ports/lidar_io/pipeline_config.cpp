@@ -46,7 +46,13 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
     const long line = v.Mark().line + 1;
     double d = 0.0;
     if (key == "mode") continue;
-    if (key == "k_w") {
+    if (key == "extended_wall_min_usable") {
+      if (!get(v, name, key, &params->extended_wall_min_usable, err)) return false;
+    } else if (key == "extended_wall_weight") {
+      if (!get(v, name, key, &params->extended_wall_weight, err)) return false;
+      if (!(params->extended_wall_weight > 0.0 && params->extended_wall_weight <= 1.0))
+        return fail(err, name, line, key, "must be in (0, 1]");
+    } else if (key == "k_w") {
       if (!get(v, name, key, &params->k_w, err)) return false;
       if (!(params->k_w > 0.0 && params->k_w <= 1.0)) return fail(err, name, line, key, "must be in (0, 1]");
     } else if (key == "systems") {
@@ -125,6 +131,9 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
         else if (k == "require_facing") ok = get(x, name, k, &m.require_facing, err);
         else if (k == "specular_tolerance_deg") ok = get(x, name, k, &m.specular_tolerance_deg, err);
         else if (k == "specular_min_points") ok = get(x, name, k, &m.specular_min_points, err);
+        else if (k == "reflector_extends_walls") ok = get(x, name, k, &m.reflector_extends_walls, err);
+        else if (k == "extended_wall_max_tilt_deg") ok = get(x, name, k, &m.extended_wall_max_tilt_deg, err);
+        else if (k == "extended_wall_depth_voxels") ok = get(x, name, k, &m.extended_wall_depth_voxels, err);
         else if (k == "reflector_rule" || k == "delay_model") {
           std::string s;
           ok = get(x, name, k, &s, err);

@@ -10,7 +10,7 @@ bool SatsCsvWriter::open(const std::string& path) {
   const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
   src_ = std::fopen((dir + "sats_source.csv").c_str(), "w");
   if (src_ == nullptr) return false;
-  std::fprintf(src_, "t,sat,source\n");
+  std::fprintf(src_, "t,sat,source,reflector\n");
   return true;
 }
 
@@ -34,7 +34,10 @@ void SatsCsvWriter::write(double t_s, const EpochOutput& out, Method m) {
                       : v.correction_rejected     ? "rejected_correction"
                       : v.outcome == RayOutcome::kLikelyBlocked ? "unobserved"
                                                   : nullptr;
-    if (src_ != nullptr && src != nullptr) std::fprintf(src_, "%.3f,%s,%s\n", t_s, name, src);
+    // A correction whose reflector is a wall extended into unobserved space (map (d)).
+    const bool extended = v.cls == SatClass::kNlosCorrected && v.extended_wall;
+    if (src_ != nullptr && (src != nullptr || extended))
+      std::fprintf(src_, "%.3f,%s,%s,%s\n", t_s, name, src != nullptr ? src : "", extended ? "extended_wall" : "");
   }
 }
 

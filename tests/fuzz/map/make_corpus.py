@@ -36,6 +36,9 @@ sky = [(0.0, 0.0, 1.0), (1.0, 0.0, 0.3), (0.0, 1.0, 0.2)]
 seeds = {
     'wall_scene': bytes([0]) + insert(wall, sky) + march((0, 0, 0.5), 64, 150) + sweep((0, 0, 0), 192, 60, 4 << 2)
                   + insert(wall, sky, (2, 0, 0, 1.0, 0.0, 0.0)) + march((0, 0, 0.5), 64, 200, 2 | (16 << 2)) + bytes([2]),
+    # (d): sweeps that may extend the wall above its seen top (cfg bit 64), at 45 and 60 deg.
+    'extended_wall': bytes([64]) + insert(wall, sky) + insert(wall, sky, (2, 0, 0, -1.0, 0.0, 0.0))
+                     + sweep((0, 0, 0), 192, 128, 4 << 2) + march((0, 0, 0.5), 64, 128) + sweep((0, 0, 0), 192, 170),
     'paper_dda': bytes([3]) + insert(wall, sky) + march((0, 0, 0.5), 64, 150) + sweep((0, 0, 0), 192, 60),
     'hostile_floats': bytes([0]) + insert([(float('nan'), 1.0, 2.0), (float('inf'), 0.0, 0.0), (1e30, 5.0, 5.0),
                                            (5.0, 5.0, 5.0)], [(0.0, 0.0, 0.0)],

@@ -230,6 +230,10 @@ void sweep(const skyray::SlidingWindowMap& map, Bytes* in) {
   }
   if (r.candidates_written > nc || r.candidates > r.blocked_rays) fail();
   if (r.found && !(std::isfinite(r.best.delay_m) && r.best.point_m.allFinite() && r.best.distance_m >= 0.0)) fail();
+  // Only (d) proposes candidates on extended walls, and the specular rule keeps them only when they mirror.
+  const skyray::MapParams& q = map.params();
+  if (r.found && r.best.extended_wall && !(q.reflector_extends_walls && (q.reflector_rule != skyray::ReflectorRule::kSpecular || r.best.specular_ok)))
+    fail();
 }
 
 }  // namespace
@@ -243,6 +247,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const double kVoxel[4] = {0.5, 0.25, 1.0, 0.5};
   prm.voxel_size_m = kVoxel[(cfg >> 3) & 3];
   prm.max_distance_m = (cfg & 32) != 0 ? 60.0 : prm.max_distance_m;
+  if ((cfg & 64) != 0) {
+    // (d): sweeps extend walls into unobserved space (specular rule), marches use
+    // the sweep's deep column walk above the window's top (the reference follows).
+    prm.reflector_extends_walls = true;
+    prm.reflector_rule = skyray::ReflectorRule::kSpecular;
+    prm.unobserved_above_map_top = true;
+    prm.unobserved_column_depth = prm.extended_wall_depth_voxels;
+  }
   skyray::SlidingWindowMap map;
   if (map.init(prm, g_storage.view()) != skyray::Status::kOk) fail();  // every choice above is valid
   // Bounded work per input: at most 24 operations, of which at most 2 sweeps.

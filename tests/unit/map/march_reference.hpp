@@ -60,8 +60,14 @@ inline MarchResult reference_fixed(const SlidingWindowMap& map, const MapParams&
   const double v = p.voxel_size_m, inv = 1.0 / v;
   const int nb = p.neighbourhood == Neighbourhood::k3x3x3 ? 3 : 2;
   const double off = nb == 3 ? 1.0 : 0.5;
-  const double top_z_m = (static_cast<double>(g.top_z_index()) + 2.0) * v;
   const bool climbing = u.z() >= 0.0;
+  // The top exit: 2 voxels above the highest occupied one (a block based there
+  // reads nothing), plus the column depth when (b) looks above the top.
+  const double top_z_m = (static_cast<double>(g.top_z_index()) + 2.0 +
+                          (p.unobserved_outcome && climbing && p.unobserved_above_map_top
+                               ? static_cast<double>(p.unobserved_column_depth)
+                               : 0.0)) *
+                         v;
   const auto n_steps = static_cast<std::uint32_t>(std::floor((p.max_distance_m - p.start_offset_m) / p.step_m)) + 1u;
   const std::uint32_t oldest = map.ring().size() > 0 ? map.ring().frame(0).seq : 0u;
   const double hz = std::sqrt(u.x() * u.x() + u.y() * u.y());  // (b) is not given closer than unobserved_min_distance_m

@@ -371,6 +371,40 @@ TEST(BeyondPaper, SpecularCheckRejectsAPoleTheClosestRulePicks) {
   EXPECT_LT(r.best.mirror_error_deg, prm.specular_tolerance_deg);
 }
 
+TEST(BeyondPaper, ExtendedWallGivesTheReflectionAboveWhatTheLidarSaw) {
+  // (d): a 40 m facade 10 m east, seen up to 9.5 m while driving past it. A
+  // satellite west at 50 deg reflects off it at 13.8 m, in never-observed space:
+  // the paper's sweep (and (c) alone) has no candidate; the facade plane fitted at
+  // its seen top, extended upward, gives the reflection and its 2 d cos e delay.
+  // A 3 m wall whose top and the sky above it were seen gives none.
+  Scene tall, low;
+  tall.boxes.push_back({{10.0, -80.0, 0.0}, {12.0, 80.0, 40.0}});
+  low.boxes.push_back({{10.0, -80.0, 0.0}, {12.0, 80.0, 3.0}});
+  Fx ft{MapParams()}, fl{MapParams()};
+  for (int i = 0; i < 40; ++i) {
+    const Eigen::Vector3d pos(0, -39.0 + 1.0 * i, 1.9);
+    ft.insert(scan(tall, pos, deg(90), pattern(), 0.1 * i));
+    fl.insert(scan(low, pos, deg(90), pattern(), 0.1 * i));
+  }
+  const Eigen::Vector3d a(0, 0, 1.9);
+  const double az = deg(270), el = deg(50);
+  const double truth = 2.0 * 10.0 * std::cos(el);
+  ASSERT_NEAR(*tall.reflection_delay(a, enu_dir(az, el)), truth, 1e-9);
+  MapParams spec;
+  spec.reflector_rule = ReflectorRule::kSpecular;
+  MapParams ext = spec;
+  ext.reflector_extends_walls = true;
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  EXPECT_FALSE(search_reflector(RayMarcher(ft.map, spec), ft.map, a, I, az, el).found);
+  const ReflectorResult r = search_reflector(RayMarcher(ft.map, ext), ft.map, a, I, az, el);
+  ASSERT_TRUE(r.found);
+  EXPECT_TRUE(r.best.extended_wall);
+  EXPECT_NEAR(r.best.delay_m, truth, spec.voxel_size_m + 0.2);
+  EXPECT_NEAR(r.best.point_m.z(), 1.9 + 10.0 * std::tan(el), spec.voxel_size_m + 0.2);
+  EXPECT_LT(r.best.mirror_error_deg, spec.specular_tolerance_deg);
+  EXPECT_FALSE(search_reflector(RayMarcher(fl.map, ext), fl.map, a, I, az, el).found);
+}
+
 TEST(BeyondPaper, DownsampleOnInsertKeepsOnePointPerCell) {
   MapParams prm;
   prm.downsample_m = 0.2;

@@ -48,10 +48,16 @@ TEST(MarchReference, FastMarchEqualsTableReadEveryStep) {
   std::uniform_real_distribution<double> az(0.0, 2 * kPiD), el(-20.0, 89.0);
   const Eigen::Vector3d a(-2.0, 14.0, 2.0);
   int blocked = 0, likely = 0, cases = 0, refused_floating = 0;
-  for (int variant = 0; variant < 7; ++variant) {
+  int likely_above_top = 0;
+  for (int variant = 0; variant < 8; ++variant) {
     MapParams q;
     q.unobserved_requires_grounded_column = variant != 6;
-    q.march_mode = variant >= 4 ? MarchMode::kVoxelDda : MarchMode::kFixedStep;
+    q.march_mode = variant >= 4 && variant <= 6 ? MarchMode::kVoxelDda : MarchMode::kFixedStep;
+    if (variant == 7) {
+      // The reflector sweep of (d): a deep column walk, and on above the window's top.
+      q.unobserved_column_depth = q.extended_wall_depth_voxels;
+      q.unobserved_above_map_top = true;
+    }
     q.neighbourhood = variant % 2 == 1 ? Neighbourhood::k3x3x3 : Neighbourhood::k2x2x2;
     q.unobserved_outcome = variant != 2;
     if (variant == 3) q.count_threshold = 20;  // above the nibble range: needs the exact counts
@@ -84,6 +90,9 @@ TEST(MarchReference, FastMarchEqualsTableReadEveryStep) {
         refused_floating += RayMarcher(fx.map).march(a, u).outcome != RayOutcome::kLikelyBlocked;
       blocked += got.outcome == RayOutcome::kNlos;
       likely += got.outcome == RayOutcome::kLikelyBlocked;
+      if (variant == 7 && got.outcome == RayOutcome::kLikelyBlocked &&
+          a.z() + got.distance_m * u.z() > (fx.map.grid().top_z_index() + 2.0) * q.voxel_size_m)
+        ++likely_above_top;
       ++cases;
     }
   }
@@ -94,6 +103,8 @@ TEST(MarchReference, FastMarchEqualsTableReadEveryStep) {
   // ... and the grounded-column test both ways: columns that stand on the
   // ground (the counts above) and crowns it refuses.
   EXPECT_GT(refused_floating, 5);
+  // ... and the sweep's variant finds walls continuing above the window's top.
+  EXPECT_GT(likely_above_top, 0);
 }
 
 /// Fixed-step march at 0.5 m voxels and steps from 0.5 m, 2x2x2 blocks, N_thres 2.

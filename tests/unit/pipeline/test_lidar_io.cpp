@@ -226,6 +226,31 @@ TEST(PipelineConfig, ModeOverridesAndUnknownKeys) {
   ASSERT_NE(map_params_problem(p.map), nullptr);  // NaN would silently reject every reflector
   EXPECT_NE(std::string(map_params_problem(p.map)).find("specular_tolerance_deg"), std::string::npos);
   p.map.specular_tolerance_deg = 5.0;
+  // (d): the extended walls and their weight and gate.
+  EXPECT_TRUE(PipelineParams::skyray_mode().map.reflector_extends_walls);
+  EXPECT_FALSE(PipelineParams::paper_mode().map.reflector_extends_walls);
+  ASSERT_TRUE(parse_pipeline_config("extended_wall_weight: 0.3\nextended_wall_min_usable: 10\n"
+                                    "map: {reflector_extends_walls: false, extended_wall_max_tilt_deg: 15, "
+                                    "extended_wall_depth_voxels: 60}\n",
+                                    "x.yaml", &p, &cap, &err))
+      << err.to_string();
+  EXPECT_EQ(p.extended_wall_weight, 0.3);
+  EXPECT_EQ(p.extended_wall_min_usable, 10);
+  EXPECT_FALSE(p.map.reflector_extends_walls);
+  EXPECT_EQ(p.map.extended_wall_max_tilt_deg, 15.0);
+  EXPECT_EQ(p.map.extended_wall_depth_voxels, 60u);
+  EXPECT_EQ(pipeline_params_problem(p), nullptr);
+  EXPECT_FALSE(parse_pipeline_config("extended_wall_weight: 0\n", "w.yaml", &p, &cap, &err));
+  EXPECT_EQ(err.field, "extended_wall_weight");
+  err = ParseError();
+  p.extended_wall_weight = 0.1;
+  for (const char* bad : {"map: {extended_wall_depth_voxels: 0}\n", "map: {extended_wall_depth_voxels: 100000}\n",
+                          "map: {unobserved_column_depth: 4000000000}\n", "map: {extended_wall_max_tilt_deg: .nan}\n"}) {
+    PipelineParams q = PipelineParams::skyray_mode();
+    ASSERT_TRUE(parse_pipeline_config(bad, "d.yaml", &q, &cap, &err)) << bad << err.to_string();
+    EXPECT_NE(map_params_problem(q.map), nullptr) << bad;  // a column walk bounded, a NaN tilt never silently on
+    EXPECT_NE(pipeline_params_problem(q), nullptr) << bad;
+  }
   ASSERT_TRUE(parse_pipeline_config("map: {max_point_time_s: 2}\n", "t.yaml", &p, &cap, &err));
   ASSERT_NE(map_params_problem(p.map), nullptr);  // what skyray run reports before it starts
   EXPECT_NE(std::string(map_params_problem(p.map)).find("max_point_time_s"), std::string::npos);

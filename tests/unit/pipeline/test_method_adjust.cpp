@@ -34,6 +34,13 @@ TEST(MethodAdjust, NlosPerMethod) {
   const MeasurementAdjust d = method_adjust(Method::kCrWls, SatClass::kNlosDeweighted, 0.0, 0.5);
   EXPECT_EQ(d.weight_scale, 0.5);
   EXPECT_FALSE(d.exclude);
+  // A correction from an extended wall (map (d)) carries its own weight scale, in cr-wls only.
+  const MeasurementAdjust e = method_adjust(Method::kCrWls, SatClass::kNlosCorrected, 12.0, 0.5, 0.1);
+  EXPECT_EQ(e.delay_m, 12.0);
+  EXPECT_EQ(e.weight_scale, 0.1);
+  EXPECT_EQ(method_adjust(Method::kCrWls, SatClass::kNlosDeweighted, 0.0, 0.5, 0.1).weight_scale, 0.5);
+  EXPECT_EQ(method_adjust(Method::kRWls, SatClass::kNlosCorrected, 12.0, 0.5, 0.1).weight_scale, 0.5);
+  EXPECT_EQ(method_adjust(Method::kWls, SatClass::kNlosCorrected, 12.0, 0.5, 0.1).weight_scale, 1.0);
 }
 
 TEST(MethodAdjust, Names) {

@@ -20,6 +20,7 @@
 
 #include "core/map/map_storage.hpp"
 #include "core/pipeline/nlos_classifier.hpp"
+#include "core/pipeline/nlos_pipeline.hpp"
 
 namespace skyray {
 namespace {
@@ -133,6 +134,38 @@ TEST(NlosClassifier, EmptySkyAboveTheMapIsLosByDefault) {
   const Street s(skyray_grid_frames(), /*low_only=*/true);
   EXPECT_EQ(s.classify(90.0, 40.0).cls, SatClass::kLosDefault);
   EXPECT_EQ(s.classify(0.0, 15.0).cls, SatClass::kLosDefault);
+}
+
+}  // namespace
+}  // namespace skyray
+
+namespace skyray {
+namespace {
+
+TEST(ExtendedWallGate, CorrectionsFromExtendedWallsNeedARedundantFix) {
+  auto out = std::make_unique<EpochOutput>();
+  out->n = 3;
+  out->sats[0].cls = SatClass::kNlosCorrected;  // a seen reflector: always kept
+  out->sats[0].has_delay = true;
+  out->sats[0].delay_m = 9.0;
+  out->sats[1].cls = SatClass::kNlosCorrected;  // an extended wall's
+  out->sats[1].has_delay = true;
+  out->sats[1].delay_m = 14.0;
+  out->sats[1].extended_wall = true;
+  out->sats[2].cls = SatClass::kLos;
+  out->n_corrected = 2;
+  out->n_usable = 8;
+  EXPECT_EQ(demote_extended_wall_corrections(out.get(), 8), 0);
+  EXPECT_EQ(out->sats[1].cls, SatClass::kNlosCorrected);
+  out->n_usable = 7;
+  EXPECT_EQ(demote_extended_wall_corrections(out.get(), 8), 1);
+  EXPECT_EQ(out->sats[0].cls, SatClass::kNlosCorrected);
+  EXPECT_EQ(out->sats[0].delay_m, 9.0);
+  EXPECT_EQ(out->sats[1].cls, SatClass::kNlosDeweighted);
+  EXPECT_FALSE(out->sats[1].has_delay);
+  EXPECT_EQ(out->sats[1].delay_m, 0.0);
+  EXPECT_EQ(out->sats[2].cls, SatClass::kLos);
+  EXPECT_EQ(out->n_corrected, 1);
 }
 
 }  // namespace
