@@ -36,6 +36,6 @@ for s in $seeds; do
     if [ -n "$keys" ]; then echo "map: {$keys}" > "$out.yaml"; args=(--config "$out.yaml"); fi
     "$sky" run "$ds" "${args[@]}" --out "$out" >"$out.log" 2>&1
     "$sky" eval "$ds" "$out" --out "$out/rep" >/dev/null
-    echo "deep seed $s, $name: $(ratio "$out/rep/report.md"); $(python3 "$here/delay_errors.py" "$ds" "$out" | tr '\n' ' ')"
+    echo "deep seed $s, $name: $(ratio "$out/rep/report.md"); $(python3 "$here/../delay_errors.py" "$ds" "$out" | tr '\n' ' ')"
   done
 done

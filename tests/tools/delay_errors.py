@@ -6,7 +6,9 @@ simulator's truth (truth/nlos.csv: t,sat,los,delay_m,kind,...).
 
 Prints how many satellite-epochs were corrected (by true kind), and for the truly
 reflected ones the median |estimated - true| delay, the mean signed error and the
-share within 1 m; --list prints every corrected satellite-epoch.
+share within 1 m, also split by the reflector (a seen face, or a wall extended
+into unobserved space: the `reflector` column of sats_source.csv, map (d));
+--list prints every corrected satellite-epoch.
 """
 import csv
 import statistics
@@ -22,7 +24,14 @@ def main():
         sys.exit(__doc__)
     ds, run = sys.argv[1], sys.argv[2]
     truth = {key(r): r for r in csv.DictReader(open(ds + "/truth/nlos.csv"))}
-    kinds, err = {}, []
+    extended = set()
+    try:
+        for r in csv.DictReader(open(run + "/sats_source.csv")):
+            if r.get("reflector") == "extended_wall":
+                extended.add(key(r))
+    except FileNotFoundError:
+        pass
+    kinds, err, split = {}, [], {"seen face": [], "extended wall": []}
     for r in csv.DictReader(open(run + "/sats.csv")):
         if r["class"] != "NLOS_CORRECTED":
             continue
@@ -34,12 +43,16 @@ def main():
         if "--list" in sys.argv:
             print(r["t"], r["sat"], "el", r["el_deg"], "est", r["delay_m"], "true", tr["delay_m"], kind)
         if kind == "reflected" and tr["delay_m"]:
-            err.append(float(r["delay_m"]) - float(tr["delay_m"]))
+            e = float(r["delay_m"]) - float(tr["delay_m"])
+            err.append(e)
+            split["extended wall" if key(r) in extended else "seen face"].append(e)
     print("corrected", sum(kinds.values()), dict(sorted(kinds.items())))
-    if err:
-        a = [abs(e) for e in err]
-        print("reflected: n %d, median |err| %.2f m, mean err %+.2f m, within 1 m %.0f %%" %
-              (len(err), statistics.median(a), statistics.mean(err), 100.0 * sum(x < 1 for x in a) / len(a)))
+    for name, e in [("reflected", err)] + sorted(split.items()):
+        if not e:
+            continue
+        a = [abs(x) for x in e]
+        print("%s: n %d, median |err| %.2f m, mean err %+.2f m, within 1 m %.0f %%" %
+              (name, len(e), statistics.median(a), statistics.mean(e), 100.0 * sum(x < 1 for x in a) / len(a)))
 
 
 if __name__ == "__main__":
