@@ -90,10 +90,11 @@ struct EpochOutput {
 const char* pipeline_params_problem(const PipelineParams& params);
 
 /// A correction from an extended wall (map (d)) is a hypothesis about space the
-/// LiDAR never saw: in an epoch with fewer than min_usable usable satellites,
-/// where a wrong delay moves the fix unchecked, such a satellite is de-weighted
-/// instead (PipelineParams::extended_wall_min_usable). Returns how many were.
-int demote_extended_wall_corrections(EpochOutput* out, int min_usable);
+/// LiDAR never saw: in an epoch with fewer than min_usable usable satellites, or
+/// fewer than min_los of them called LOS, where a wrong delay moves the fix
+/// unchecked, such a satellite is de-weighted instead
+/// (PipelineParams::extended_wall_min_usable / _min_los). Returns how many were.
+int demote_extended_wall_corrections(EpochOutput* out, int min_usable, int min_los);
 
 class NlosPipeline {
  public:

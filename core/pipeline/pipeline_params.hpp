@@ -33,6 +33,13 @@ struct PipelineParams {
   /// de-weighted instead: with 5-7 satellites a wrong delay moves the fix
   /// unchecked (`deep`, 3 seeds: CR/WLS 0.971 -> 0.991 without this gate, 0.971 with it) [-].
   int extended_wall_min_usable = 8;
+  /// ... and at least this many of them called LOS (4: the clean ranges alone fix
+  /// position and a clock). With truth labels on `deep` (2-3 LOS satellites in
+  /// most epochs) the corrections made CR/WLS 1.008 -> 1.017, median 0.976 ->
+  /// 1.020; with this gate 1.008 / 0.973 (5: 1.009 / 0.981, 6: 1.009 / 0.985).
+  /// Skyray mode's figures are the same with or without it (its map calls most
+  /// deep satellites LOS; the usable-count gate acts there) [-].
+  int extended_wall_min_los = 4;
   /// Attitude/pose interpolation: extrapolating farther than this is reported [s]
   /// (dataset-format.md "says so when it must extrapolate more than 0.1 s").
   double max_extrapolation_s = 0.1;

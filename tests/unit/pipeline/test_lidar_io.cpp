@@ -229,13 +229,14 @@ TEST(PipelineConfig, ModeOverridesAndUnknownKeys) {
   // (d): the extended walls and their weight and gate.
   EXPECT_TRUE(PipelineParams::skyray_mode().map.reflector_extends_walls);
   EXPECT_FALSE(PipelineParams::paper_mode().map.reflector_extends_walls);
-  ASSERT_TRUE(parse_pipeline_config("extended_wall_weight: 0.3\nextended_wall_min_usable: 10\n"
+  ASSERT_TRUE(parse_pipeline_config("extended_wall_weight: 0.3\nextended_wall_min_usable: 10\nextended_wall_min_los: 6\n"
                                     "map: {reflector_extends_walls: false, extended_wall_max_tilt_deg: 15, "
                                     "extended_wall_depth_voxels: 60}\n",
                                     "x.yaml", &p, &cap, &err))
       << err.to_string();
   EXPECT_EQ(p.extended_wall_weight, 0.3);
   EXPECT_EQ(p.extended_wall_min_usable, 10);
+  EXPECT_EQ(p.extended_wall_min_los, 6);
   EXPECT_FALSE(p.map.reflector_extends_walls);
   EXPECT_EQ(p.map.extended_wall_max_tilt_deg, 15.0);
   EXPECT_EQ(p.map.extended_wall_depth_voxels, 60u);

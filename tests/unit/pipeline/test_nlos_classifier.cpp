@@ -155,10 +155,20 @@ TEST(ExtendedWallGate, CorrectionsFromExtendedWallsNeedARedundantFix) {
   out->sats[2].cls = SatClass::kLos;
   out->n_corrected = 2;
   out->n_usable = 8;
-  EXPECT_EQ(demote_extended_wall_corrections(out.get(), 8), 0);
+  out->n_nlos = 4;  // 4 of the 8 called LOS
+  EXPECT_EQ(demote_extended_wall_corrections(out.get(), 8, 4), 0);
   EXPECT_EQ(out->sats[1].cls, SatClass::kNlosCorrected);
+  out->n_nlos = 5;  // only 3 called LOS: the fix is not anchored by clean ranges
+  EXPECT_EQ(demote_extended_wall_corrections(out.get(), 8, 4), 1);
+  EXPECT_EQ(out->sats[1].cls, SatClass::kNlosDeweighted);
+  EXPECT_EQ(out->n_corrected, 1);
+  out->sats[1].cls = SatClass::kNlosCorrected;
+  out->sats[1].has_delay = true;
+  out->sats[1].delay_m = 14.0;
+  out->n_corrected = 2;
+  out->n_nlos = 4;
   out->n_usable = 7;
-  EXPECT_EQ(demote_extended_wall_corrections(out.get(), 8), 1);
+  EXPECT_EQ(demote_extended_wall_corrections(out.get(), 8, 4), 1);
   EXPECT_EQ(out->sats[0].cls, SatClass::kNlosCorrected);
   EXPECT_EQ(out->sats[0].delay_m, 9.0);
   EXPECT_EQ(out->sats[1].cls, SatClass::kNlosDeweighted);
