@@ -95,8 +95,8 @@ struct MapParams {
   /// 0.291, `deep` unchanged (docs/pipeline.md "Extended walls") [-].
   std::uint32_t extended_wall_depth_voxels = 40;
   /// With (b): a climbing ray stops at the window's top plus unobserved_column_depth
-  /// instead of at the top. Off for detection (medium's false alarms at 0-30 deg
-  /// went 15 -> 47 % with it and a 40-voxel depth); the sweep of (d) sets it.
+  /// instead of at the top. Off for detection (with it and a 40-voxel depth, medium's
+  /// false alarms at 0-30 deg rose several-fold); the sweep of (d) sets it.
   bool unobserved_above_map_top = false;
   // --- beyond the paper (a): free-space carving -------------------------------
   bool carving = true;              ///< beams clear the occupied voxels they pass

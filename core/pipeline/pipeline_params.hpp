@@ -24,19 +24,19 @@ struct PipelineParams {
   /// unobserved space (MapParams::reflector_extends_walls, docs/map.md (d)): a
   /// hypothesis about space the LiDAR never saw, so the range keeps the weight of
   /// a de-weighted NLOS (skyray's K_w) and only loses the delay the hypothesis
-  /// explains. At full weight such corrections made `medium` worse (CR/WLS 0.310
-  /// -> 0.327, session 6: a quarter of them are 5-80 m off); at 0.1 they take it
-  /// 0.309 -> 0.287 (docs/pipeline.md "Extended walls") [-].
+  /// explains. At full weight such corrections make `medium` worse (CR/WLS 0.310
+  /// -> 0.325: a quarter of them are 5-80 m off); at 0.1 they take it 0.310 ->
+  /// 0.289 (docs/pipeline.md "Measured" item 9, tests/tools/extended_walls.sh) [-].
   double extended_wall_weight = 0.1;
   /// ... and made only in epochs with at least this many usable satellites (the
   /// redundancy los_residual_min_used asks for); below it the satellite is
   /// de-weighted instead: with 5-7 satellites a wrong delay moves the fix
-  /// unchecked (`deep`, 3 seeds: CR/WLS 0.971 -> 0.991 without this gate, 0.971 with it) [-].
+  /// unchecked (`deep`, 3 seeds: CR/WLS 0.992 without this gate, 0.972 with it, 0.971 without (d)) [-].
   int extended_wall_min_usable = 8;
   /// ... and at least this many of them called LOS (4: the clean ranges alone fix
   /// position and a clock). With truth labels on `deep` (2-3 LOS satellites in
-  /// most epochs) the corrections made CR/WLS 1.008 -> 1.017, median 0.976 ->
-  /// 1.020; with this gate 1.008 / 0.973 (5: 1.009 / 0.981, 6: 1.009 / 0.985).
+  /// most epochs) the corrections made CR/WLS 1.008 -> 1.017, median 0.978 ->
+  /// 1.024; with this gate 1.009 / 0.975 (5: 1.010 / 0.985, 6: 1.010 / 0.988).
   /// Skyray mode's figures are the same with or without it (its map calls most
   /// deep satellites LOS; the usable-count gate acts there) [-].
   int extended_wall_min_los = 4;
