@@ -91,11 +91,11 @@ struct MapParams {
   double extended_wall_max_tilt_deg = 10.0;  ///< [deg]
   /// The sweep looks this many voxels (20 m at 0.5 m) below a step for the wall's
   /// top, and above the window's highest voxel by as much; detection keeps
-  /// unobserved_column_depth. 20 / 40 / 80 gave `medium` CR/WLS 0.290 / 0.287 /
-  /// 0.291, `deep` unchanged (docs/pipeline.md "Extended walls") [-].
+  /// unobserved_column_depth. 20 / 40 / 80 gave `medium` CR/WLS 0.292 / 0.289 /
+  /// 0.294, `deep` 0.973 / 0.972 / 0.974 (docs/pipeline.md "Measured" item 9) [-].
   std::uint32_t extended_wall_depth_voxels = 40;
-  /// With (b): a climbing ray stops at the window's top plus unobserved_column_depth
-  /// instead of at the top. Off for detection (with it and a 40-voxel depth, medium's
+  /// With (b), fixed-step march: a climbing ray stops at the window's top plus
+  /// unobserved_column_depth instead of at the top (the DDA march keeps its exit). Off for detection (with it and a 40-voxel depth, medium's
   /// false alarms at 0-30 deg rose several-fold); the sweep of (d) sets it.
   bool unobserved_above_map_top = false;
   // --- beyond the paper (a): free-space carving -------------------------------
