@@ -144,7 +144,7 @@ bool column_may_continue_upward(const SlidingWindowMap& map, const MapParams& pr
 }
 
 bool unobserved_above_column(const SlidingWindowMap& map, const MapParams& prm, const VoxelKey& k,
-                             BrickCache* cache) {
+                             BrickCache* cache, VoxelKey* top_out) {
   const std::uint32_t depth = prm.unobserved_column_depth;
   const std::uint32_t oldest = map.ring().size() > 0 ? map.ring().frame(0).seq : 0u;
   const std::int32_t z_end = k.z - static_cast<std::int32_t>(depth);
@@ -181,6 +181,7 @@ bool unobserved_above_column(const SlidingWindowMap& map, const MapParams& prm, 
       // The top of this occupied column: observed if some beam of the window
       // crossed the voxel above it, or the field of view reached over it.
       if (s->above_free_seq != 0 && s->above_free_seq >= oldest) return false;
+      *top_out = below;
       return column_may_continue_upward(map, prm, below, cache);
     }
     z = lo - 1;
@@ -550,7 +551,7 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
       const bool column_below =
           !one_brick || ((memo_columns_below >> ((here.x & 7) + 8 * (here.y & 7))) & 1u) != 0;
       if (column_below && cache.nibble(here) == 0 &&
-          unobserved_above_column(map, prm, here, &cache)) {
+          unobserved_above_column(map, prm, here, &cache, &r.column_top)) {
         r.outcome = RayOutcome::kLikelyBlocked;
         r.distance_m = d;
         r.blocking_point_m = pt;
@@ -661,7 +662,7 @@ MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3
       break;
     }
     if (prm.unobserved_outcome && climbing && c == 0 && dda.t_m * hz >= prm.unobserved_min_distance_m &&
-        unobserved_above_column(*map_, prm, dda.key, &cache)) {
+        unobserved_above_column(*map_, prm, dda.key, &cache, &r.column_top)) {
       r.outcome = RayOutcome::kLikelyBlocked;
       r.distance_m = dda.t_m;
       r.blocking_point_m = o + dda.t_m * u;

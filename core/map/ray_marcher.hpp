@@ -35,6 +35,8 @@ struct MarchResult {
   std::uint32_t steps = 0;           ///< steps (or voxels) actually evaluated
   std::uint32_t profile_size = 0;    ///< entries written to the caller's profile span
   bool left_top = false;             ///< stopped early above the map's top
+  /// kLikelyBlocked: the occupied top voxel of the column under the step (the wall (b) and (d) extend upward).
+  VoxelKey column_top;
 };
 
 class RayMarcher {

@@ -48,8 +48,8 @@ void specular_check(const SlidingWindowMap& map, const MapParams& prm, const Eig
 
 /// Beyond-paper (d): where a sweep ray entered never-observed space above an
 /// occupied column (rule (b)), the wall under it is taken to continue upward.
-/// Its plane is fitted at the column's top voxel (at most the sweep's column
-/// depth, extended_wall_depth_voxels, below the step point), must be within
+/// Its plane is fitted at the column's top voxel (the one the march's verdict
+/// rests on, at most the sweep's column depth below the step), must be within
 /// extended_wall_max_tilt_deg of vertical, and is intersected with the
 /// sweep ray; the intersection must lie within the march's resolution of the
 /// step point that raised the verdict. Returns false when any of it fails.
@@ -57,19 +57,7 @@ bool extended_wall_hit(const SlidingWindowMap& map, const MapParams& prm, const 
                        const Eigen::Vector3d& dir, const Eigen::Vector3d& up, const MarchResult& hit,
                        Eigen::Vector3d* p_out, LocalPlane* plane) {
   const double v = prm.voxel_size_m;
-  const double inv = 1.0 / v;
-  const Eigen::Vector3d& s = hit.blocking_point_m;
-  VoxelKey k{voxel_index(s.x(), inv), voxel_index(s.y(), inv), voxel_index(s.z(), inv)};
-  const std::int32_t z_end = k.z - static_cast<std::int32_t>(prm.unobserved_column_depth);
-  bool found = false;
-  for (--k.z; k.z >= z_end; --k.z) {
-    if (map.grid().effective_count(k) > 0) {
-      found = true;
-      break;
-    }
-  }
-  if (!found) return false;
-  const LocalPlane pl = fit_local_plane(map.grid(), k, v, prm.specular_min_points);
+  const LocalPlane pl = fit_local_plane(map.grid(), hit.column_top, v, prm.specular_min_points);
   if (!pl.valid || std::fabs(pl.normal.dot(up)) > std::sin(prm.extended_wall_max_tilt_deg * kDegToRad)) return false;
   const double den = pl.normal.dot(dir);
   if (std::fabs(den) < 1e-3) return false;  // the ray runs along the wall
