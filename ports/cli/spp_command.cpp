@@ -30,7 +30,7 @@ int usage(const char* msg) {
                "                  [--weighting rtklib|gogps] [--gate rtklib|none] [--fde N]\n"
                "                  [--bds-klobuchar] [--pos out.pos] [--kml out.kml] [--nmea out.nmea] [--ecef out.csv]\n"
                "                  [--truth truth.csv | --truth-ecef x,y,z]\n"
-               "                  [--reference-pos rtklib.pos] --out solution.csv\n");
+               "                  [--reference-pos rtklib.pos] [--sats sats.csv] --out solution.csv\n");
   return 2;
 }
 
@@ -48,7 +48,7 @@ void print_stats_row(const char* name, const ports::ErrorStats& s, int solved, i
 
 int run_spp(int argc, char** argv) {
   std::vector<std::string> positional;
-  std::string out_path, pos_path, kml_path, nmea_path, ecef_path, truth_path, ref_pos_path, truth_ecef;
+  std::string out_path, pos_path, kml_path, nmea_path, ecef_path, truth_path, ref_pos_path, truth_ecef, sats_path;
   SppOptions opt;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -67,6 +67,10 @@ int run_spp(int argc, char** argv) {
       const char* v = value("--pos");
       if (!v) return usage(nullptr);
       pos_path = v;
+    } else if (a == "--sats") {
+      const char* v = value("--sats");
+      if (!v) return usage(nullptr);
+      sats_path = v;
     } else if (a == "--ecef") {
       const char* v = value("--ecef");
       if (!v) return usage(nullptr);
@@ -176,6 +180,18 @@ int run_spp(int argc, char** argv) {
     }
     std::fprintf(ecef, "t,x_m,y_m,z_m,status\n");
   }
+  // Per-satellite rows at each converged fix (RTKLIB's solution-status residuals):
+  // what an NLOS or C/N0 analysis of a real drive needs next to a truth track.
+  std::FILE* sats = nullptr;
+  if (!sats_path.empty()) {
+    sats = std::fopen(sats_path.c_str(), "w");
+    if (sats == nullptr) {
+      std::fprintf(stderr, "skyray spp: %s: cannot write\n", sats_path.c_str());
+      if (ecef != nullptr) std::fclose(ecef);
+      return 2;
+    }
+    std::fprintf(sats, "t,sat,az_deg,el_deg,cn0_dbhz,residual_m,leverage,x_m,y_m,z_m\n");
+  }
   const NavView view = nav.view();
   SppSolver solver(opt);
   auto epoch = std::make_unique<ObsEpoch>();
@@ -204,6 +220,17 @@ int run_spp(int argc, char** argv) {
     if (ecef != nullptr && sol->converged)
       std::fprintf(ecef, "%.17g,%.17g,%.17g,%.17g,%s\n", sol->time.to_seconds(), sol->pos_ecef_m.x(), sol->pos_ecef_m.y(),
                    sol->pos_ecef_m.z(), ports::solution_status_name(sol->status));
+    if (sats != nullptr && sol->converged) {
+      for (int i = 0; i < epoch->n; ++i) {
+        const SppSatInfo& si = sol->sats[i];
+        if (si.use != SatUse::kUsed) continue;
+        char name[4];
+        si.sat.to_rinex(name);
+        std::fprintf(sats, "%.3f,%s,%.3f,%.3f,%.1f,%.4f,%.4f,%.4f,%.4f,%.4f\n", sol->time.to_seconds(), name,
+                     si.azel.az_rad * kRadToDeg, si.azel.el_rad * kRadToDeg, si.cn0_dbhz, si.residual_m, si.leverage,
+                     sol->pos_ecef_m.x(), sol->pos_ecef_m.y(), sol->pos_ecef_m.z());
+      }
+    }
     pos.write(*sol);
     nmea.write(*sol);
     if (sol->status == Status::kOk) {
@@ -221,6 +248,7 @@ int run_spp(int argc, char** argv) {
   kml.close();
   nmea.close();
   if (ecef != nullptr) std::fclose(ecef);
+  if (sats != nullptr) std::fclose(sats);
   std::fprintf(stderr, "skyray spp: %d epochs, %d solved -> %s\n", epochs, solved, out_path.c_str());
   if (epochs == 0) {
     std::fprintf(stderr, "skyray spp: %s: no observation epochs\n", positional[0].c_str());

@@ -70,6 +70,15 @@ double cn0_model(double el_deg, PathKind kind, double loss_db) {
   return kind == PathKind::kLos ? los : los - loss_db;
 }
 
+// kUrban (GnssSimConfig::Cn0Model): spreads fitted by tests/tools/cn0_truth_residuals.py
+// to the TST 2019 drive's C/N0 deficits (docs/simulator.md "C/N0 realism").
+constexpr double kUrbanOffsetSigma_db = 2.5;
+constexpr double kUrbanFadeSigma_db = 3.0;
+constexpr double kUrbanFadeTau_s = 10.0;
+constexpr double kUrbanWhiteSigma_db = 1.5;
+constexpr double kUrbanLossMin_db = 4.0;
+constexpr double kUrbanLossMax_db = 18.0;
+
 // Code noise grows as C/N0 drops (DLL thermal noise ~ 1/sqrt(C/N0)).
 double code_sigma_m(double cn0_dbhz) { return std::clamp(0.3 * std::pow(10.0, (45.0 - cn0_dbhz) / 20.0), 0.2, 5.0); }
 
@@ -88,6 +97,8 @@ std::vector<GnssEpoch> simulate_gnss(const Scene& scene, const VehicleRig& rig, 
   std::sort(sats.begin(), sats.end(), [](const SatId& a, const SatId& b) { return a.index() < b.index(); });
 
   SimRng rng(cfg.seed, Stream::kGnss);
+  SimRng urban_rng(cfg.seed, Stream::kGnss, 1);  // kUrban's own draws (the main stream stays aligned)
+  const bool urban = cfg.noise && cfg.cn0_model == GnssSimConfig::Cn0Model::kUrban;
   // Receiver clock: 120 ns offset, 2 ns/s drift (TCXO), random walk 0.5 ns/sqrt(s).
   double clk_s = 120e-9;
   const double drift_sps = 2e-9;
@@ -96,6 +107,9 @@ std::vector<GnssEpoch> simulate_gnss(const Scene& scene, const VehicleRig& rig, 
     double ambiguity_cyc = 0.0;
     double multipath_m = 0.0;
     double loss_db = 8.0;
+    double urban_offset_db = 0.0;  ///< kUrban: this track's C/N0 offset (satellite power, antenna pattern)
+    double urban_loss_db = 8.0;    ///< kUrban: reflection loss of this track
+    double urban_fade_db = 0.0;    ///< kUrban: slow fading (Gauss-Markov), updated every visible epoch
   };
   std::map<int, Track> tracks;
   QueryScratch scratch;
@@ -143,11 +157,20 @@ std::vector<GnssEpoch> simulate_gnss(const Scene& scene, const VehicleRig& rig, 
       if (!tr.was_tracked) {
         tr.ambiguity_cyc = std::round(rng.uniform(-2e7, 2e7));
         tr.loss_db = cfg.noise ? rng.uniform(6.0, 12.0) : 8.0;
+        if (urban) {
+          tr.urban_offset_db = urban_rng.normal(0.0, kUrbanOffsetSigma_db);
+          tr.urban_loss_db = urban_rng.uniform(kUrbanLossMin_db, kUrbanLossMax_db);
+        }
       }
-      double loss = tr.loss_db;
+      double loss = urban ? tr.urban_loss_db : tr.loss_db;
       if (se.path.kind == PathKind::kDiffracted) loss += 6.0;
       se.cn0_dbhz = cn0_model(se.el_deg, se.path.kind, loss);
       if (cfg.noise) se.cn0_dbhz += rng.normal(0.0, 1.0);
+      if (urban) {
+        const double phi = std::exp(-1.0 / (kUrbanFadeTau_s * cfg.rate_hz));
+        tr.urban_fade_db = phi * tr.urban_fade_db + std::sqrt(1 - phi * phi) * kUrbanFadeSigma_db * urban_rng.normal();
+        se.cn0_dbhz += tr.urban_offset_db + tr.urban_fade_db + urban_rng.normal(0.0, kUrbanWhiteSigma_db);
+      }
       se.tracked = se.path.kind != PathKind::kBlocked && se.el_deg >= cfg.min_elevation_deg &&
                    se.cn0_dbhz >= cfg.cn0_track_threshold_dbhz;
       if (se.tracked) {

@@ -35,6 +35,14 @@ struct GnssSimConfig {
   std::uint64_t seed = 0;
   double min_elevation_deg = 5.0;  ///< receiver tracking mask
   double cn0_track_threshold_dbhz = 24.0;
+  /// C/N0 model. kClean: LOS 34 + 14 sin(el)^0.7, reflection loss 6-12 dB per
+  /// track, 1 dB noise. kUrban adds what a car's patch antenna in a city sees
+  /// (a per-track offset, slow fading, a wider reflection loss), roughly fitted
+  /// to the UrbanNav TST 2019 drive (docs/simulator.md "C/N0 realism"). Its
+  /// draws come from their own stream, so the drive and the signal paths (the
+  /// NLOS truth) are those of the clean model for the same seed; what C/N0
+  /// decides differs (which satellites are tracked, their code noise).
+  enum class Cn0Model { kClean, kUrban } cn0_model = Cn0Model::kClean;
   Geodetic enu_origin;
 };
 

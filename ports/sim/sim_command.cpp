@@ -27,7 +27,7 @@ void usage() {
   std::fprintf(stderr,
                "usage: skyray sim <open|medium|deep|bus> [--seed N] [--duration-s S] [--lidar HDL-32E|VLP-16]\n"
                "                  [--pcap] [--ubx] [--xsens] [--no-lidar] [--no-gnss] [--no-noise] [--gnss-epoch 2020|2019]\n"
-               "                  [--shared-data DIR] [--threads N] [--stops N] --out <dataset-dir>\n");
+               "                  [--cn0-model clean|urban] [--shared-data DIR] [--threads N] [--stops N] --out <dataset-dir>\n");
 }
 
 }  // namespace
@@ -68,6 +68,7 @@ int run_sim_command(int argc, char** argv) {
     else if (a == "--no-lidar") opt.lidar = false;
     else if (a == "--no-gnss") opt.gnss = false;
     else if (a == "--no-noise") opt.noise = false;
+    else if (a == "--cn0-model") ok = value(&v) && (v == std::string("clean") || v == std::string("urban")) && (opt.cn0_model = v, true);
     else {
       std::fprintf(stderr, "skyray sim: unknown option '%s'\n", a.c_str());
       usage();

@@ -150,8 +150,8 @@ bool write_dataset_yaml(const std::string& path, const SimOptions& opt, const st
   if (f == nullptr) return false;
   const char* p = form.prefix.c_str();
   std::fprintf(f, "format: skyray-dataset/1\n");
-  std::fprintf(f, "name: sim-%s-seed%llu%s\n", opt.preset.c_str(), static_cast<unsigned long long>(opt.seed),
-               form.streams ? "-streams" : "");
+  std::fprintf(f, "name: sim-%s-seed%llu%s%s\n", opt.preset.c_str(), static_cast<unsigned long long>(opt.seed),
+               opt.cn0_model == "urban" ? "-cn0urban" : "", form.streams ? "-streams" : "");
   std::fprintf(f, "enu_origin: {lat_deg: %.7f, lon_deg: %.7f, height_m: %.3f}\n", origin.lat_rad * kRadToDeg,
                origin.lon_rad * kRadToDeg, origin.height_m);
   if (opt.gnss) {
@@ -342,6 +342,7 @@ bool run_sim(const SimOptions& opt, SimSummary* summary, std::string* err) {
     gc.duration_s = opt.duration_s;
     gc.systems = gs.systems;
     gc.noise = opt.noise;
+    gc.cn0_model = opt.cn0_model == "urban" ? GnssSimConfig::Cn0Model::kUrban : GnssSimConfig::Cn0Model::kClean;
     gc.seed = opt.seed;
     gc.enu_origin = origin;
     const std::vector<GnssEpoch> epochs = simulate_gnss(scene, rig, nav, gc);

@@ -19,6 +19,7 @@ struct SimOptions {
   // Any of the three also writes streams/dataset.yaml: the same drive with the raw streams in place of their decoded files.
   bool gnss = true;
   bool noise = true;
+  std::string cn0_model = "clean";  ///< clean | urban (GnssSimConfig::Cn0Model)
   std::string gnss_epoch = "2020";  ///< 2020: GPS+BDS+GAL (hk-tst-2020-f9p-static nav); 2019: GPS+BDS (hk-tst-2019-m8t-drive nav)
   std::string shared_data_dir;      ///< folder holding the hk-tst-* folders; empty: $SKYRAY_SHARED_DATA or the built-in default
   int threads = 2;

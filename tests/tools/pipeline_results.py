@@ -14,7 +14,8 @@ markdown section with the per-seed and pooled figures the issue asks for.
 
   tests/tools/pipeline_results.py [--build build] [--presets medium,deep]
       [--seeds 1,2,3] [--duration-s 300] [--work build/pipeline_eval] [--out FILE]
-      [--modes skyray,...] [--config params.yaml]
+      [--modes skyray,...] [--config params.yaml] [--stops N]
+      [--cn0-model urban [--lidar-from WORK]]
 
 Every number in docs/results-pipeline.md comes from this command (fixed seeds).
 A 300 s drive writes ~4 GB of PCD frames; --keep-datasets keeps them for reruns.
@@ -62,6 +63,21 @@ def ensure_observed_labels(sky, ds, preset, seed, duration_s):
     os.makedirs(os.path.join(ds, "sim"), exist_ok=True)
     shutil.copy(os.path.join(tmp, "sim", "nlos_observed.csv"), label)
     shutil.rmtree(tmp, ignore_errors=True)
+
+
+def link_lidar(sky, ds, clean, preset, seed, duration_s):
+    """ds as a GNSS-only simulation (SIM_EXTRA, e.g. another C/N0 model) of the drive whose LiDAR
+    frames the dataset `clean` holds, linked in: the LiDAR, AHRS and odometry streams do not
+    depend on the GNSS options, which the equal truth tracks confirm."""
+    shutil.rmtree(ds, ignore_errors=True)
+    run([sky, "sim", preset, "--seed", seed, "--duration-s", str(duration_s), "--no-lidar", "--out", ds] + SIM_EXTRA,
+        ds + ".sim.log")
+    for f in ("truth/truth.csv", "odom/poses.tum", "ahrs/attitude.csv"):
+        with open(os.path.join(ds, f)) as f1, open(os.path.join(clean, f)) as f2:
+            if f1.read() != f2.read():
+                sys.exit(f"pipeline_results: {clean}: {f} differs from the GNSS-only run; not the same drive")
+    os.symlink(os.path.abspath(os.path.join(clean, "lidar")), os.path.join(ds, "lidar"))
+    shutil.copy(os.path.join(clean, "dataset.yaml"), os.path.join(ds, "dataset.yaml"))
 
 
 def truth_pose_view(sky, ds, preset, seed, duration_s):
@@ -132,6 +148,12 @@ def main():
     ap.add_argument("--modes", default="skyray,paper,oracle,truthpose,delays,resonly")
     ap.add_argument("--stops", type=int, default=0,
                     help="skyray sim --stops N: N standstills of 20 s per drive (the datasets are named ...-stopsN)")
+    ap.add_argument("--cn0-model", default="clean", choices=["clean", "urban"],
+                    help="skyray sim --cn0-model (docs/simulator.md \"C/N0 realism\"; datasets named ...-cn0urban)")
+    ap.add_argument("--lidar-from", default=None,
+                    help="a --work folder holding the clean datasets of the same drives: an urban-C/N0 dataset is "
+                         "then a GNSS-only simulation with their LiDAR frames linked in (same seed, same drive; "
+                         "saves the 4 GB of PCD frames per drive)")
     ap.add_argument("--config", default=None,
                     help="params.yaml given to every skyray run (a parameter sweep: use its own --work, "
                          "runs are cached by their output folder)")
@@ -139,6 +161,10 @@ def main():
     if a.stops:
         SIM_EXTRA.extend(["--stops", str(a.stops)])
     tag = f"-stops{a.stops}" if a.stops else ""
+    clean_tag = tag
+    if a.cn0_model != "clean":
+        SIM_EXTRA.extend(["--cn0-model", a.cn0_model])
+        tag += f"-cn0{a.cn0_model}"
     modes = [m for m in MODES if m[0] in a.modes.split(",")]
     sky = os.path.abspath(os.path.join(a.build, "skyray"))
     work = os.path.abspath(a.work or os.path.join(a.build, "pipeline_eval"))
@@ -149,9 +175,14 @@ def main():
         rows = []
         for seed in a.seeds.split(","):
             ds = os.path.join(work, f"{preset}-s{seed}-{a.duration_s}s{tag}")
+            clean = os.path.join(a.lidar_from, f"{preset}-s{seed}-{a.duration_s}s{clean_tag}") if (
+                a.lidar_from and a.cn0_model != "clean") else None
             if not os.path.exists(os.path.join(ds, "dataset.yaml")):
-                run([sky, "sim", preset, "--seed", seed, "--duration-s", str(a.duration_s), "--out", ds] + SIM_EXTRA,
-                    ds + ".sim.log")
+                if clean and os.path.exists(os.path.join(clean, "dataset.yaml")):
+                    link_lidar(sky, ds, clean, preset, seed, a.duration_s)
+                else:
+                    run([sky, "sim", preset, "--seed", seed, "--duration-s", str(a.duration_s), "--out", ds] + SIM_EXTRA,
+                        ds + ".sim.log")
             ensure_observed_labels(sky, ds, preset, seed, a.duration_s)
             for mode, extra in modes:
                 if extra is None and mode == "resonly":
@@ -191,7 +222,8 @@ def main():
                 for d in (ds, ds + "-poses", ds + "-truthpose-view"):
                     shutil.rmtree(d, ignore_errors=True)
         stops = f", {a.stops} stops of 20 s" if a.stops else ""
-        lines.append(f"### `{preset}`, {a.duration_s} s{stops}, seeds {a.seeds}")
+        cn0 = f", {a.cn0_model} C/N0" if a.cn0_model != "clean" else ""
+        lines.append(f"### `{preset}`, {a.duration_s} s{stops}{cn0}, seeds {a.seeds}")
         lines.append("")
         lines.append("| seed | run | WLS mean | R-WLS mean | CR-WLS mean | CR/WLS | WLS median | CR-WLS median | "
                      "CR/WLS median | avail. | map det. / FA 0-30° | map det. / FA 30-60° | map det. / FA 60-90° | "

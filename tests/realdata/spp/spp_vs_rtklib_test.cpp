@@ -144,7 +144,7 @@ TEST(SppNoGate, EveryEpochWithEnoughSatellitesIsSolved) {
   const std::string csv = (tmp / "sol.csv").string();
   ASSERT_EQ(run(quote(SKYRAY_CLI_PATH) + " spp " + quote(d + "/COM3_190428_124409.obs") + " " + quote(d + "/hksc1180.19n") +
                 " " + quote(d + "/hksc1180.19b") + " --systems G,C --weighting gogps --gate none --out " + quote(csv) +
-                " 2>/dev/null"),
+                " --sats " + quote((tmp / "sats.csv").string()) + " 2>/dev/null"),
             0);
   std::ifstream in(csv);
   std::string line;
@@ -170,6 +170,31 @@ TEST(SppNoGate, EveryEpochWithEnoughSatellitesIsSolved) {
   std::printf("gogps/none on the M8T drive: %d rows, %d ok, %d few-sats\n", rows, ok, few);
   EXPECT_EQ(rows, 1760);
   EXPECT_GT(ok, 1700);
+
+  // --sats: one row per satellite used in each fix. The leverages are the hat
+  // matrix's diagonal, so per epoch they sum to its rank: 3 position + one clock
+  // per constellation present (GPS and BDS: 5; an epoch with one system: 4).
+  std::ifstream sats(tmp / "sats.csv");
+  std::getline(sats, line);
+  EXPECT_EQ(line, "t,sat,az_deg,el_deg,cn0_dbhz,residual_m,leverage,x_m,y_m,z_m");
+  std::map<std::string, std::pair<double, std::set<char>>> per_epoch;
+  while (std::getline(sats, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    std::string x;
+    while (std::getline(ss, x, ',')) f.push_back(x);
+    ASSERT_EQ(f.size(), 10u) << line;
+    const double h = std::stod(f[6]);
+    EXPECT_GE(h, 0.0) << line;
+    EXPECT_LE(h, 1.0) << line;
+    EXPECT_GE(std::stod(f[3]), 15.0) << line;  // the 15 deg mask
+    auto& e = per_epoch[f[0]];
+    e.first += h;
+    e.second.insert(f[1][0]);
+  }
+  EXPECT_GE(static_cast<int>(per_epoch.size()), ok);  // every ok epoch (and any converged one) has rows
+  for (const auto& [t, e] : per_epoch)
+    EXPECT_NEAR(e.first, 3.0 + static_cast<double>(e.second.size()), 0.01) << t;
   fs::remove_all(tmp);
 }
 

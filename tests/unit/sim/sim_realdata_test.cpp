@@ -157,6 +157,109 @@ TEST(SimRealData, GnssOutputIsDeterministic) {
   fs::remove_all(base);
 }
 
+// --cn0-model urban (GnssSimConfig::Cn0Model::kUrban): the same drive and the
+// same signal paths as the clean model, only C/N0 spread as a car's antenna in
+// a city sees it (docs/simulator.md "C/N0 realism"). Compared per satellite-
+// epoch tracked by both: LOS C/N0 moves by offset + fading + white noise
+// (expected sigma sqrt(2.5^2 + 3^2 + 1.5^2) = 4.2 dB, zero mean), a reflection
+// loses 4-18 dB instead of 6-12 (2 dB more on average). The white noise of
+// both models adds about 1.4 dB (their draws part once tracking differs).
+TEST(SimRealData, UrbanCn0ModelSpreadsCn0AndKeepsTheDrive) {
+  const fs::path base = test::scratch_path("skyray_sim_cn0");
+  fs::remove_all(base);
+  SimSummary s;
+  std::string err;
+  ASSERT_TRUE(run_sim(gnss_only("medium", 120.0, true, base / "clean"), &s, &err)) << err;
+  SimOptions u = gnss_only("medium", 120.0, true, base / "urban");
+  u.cn0_model = "urban";
+  ASSERT_TRUE(run_sim(u, &s, &err)) << err;
+  const auto c = tree(base / "clean"), a = tree(base / "urban");
+  EXPECT_EQ(c.at("truth/truth.csv"), a.at("truth/truth.csv"));
+  EXPECT_NE(c.at("gnss/obs.rnx"), a.at("gnss/obs.rnx"));
+
+  // (t, sat) -> nlos.csv row (los flag, delay, kind): identical wherever both track the satellite.
+  const auto rows = [](const std::string& text) {
+    std::map<std::string, std::string> m;
+    std::istringstream in(text);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      const std::size_t c2 = line.find(',', line.find(',') + 1);
+      m[line.substr(0, c2)] = line.substr(c2 + 1);
+    }
+    return m;
+  };
+  const auto nc = rows(c.at("truth/nlos.csv")), na = rows(a.at("truth/nlos.csv"));
+  // Identical paths: the same LOS flag and kind, and the delay within a millimetre
+  // (the receiver clock's random walk, drawn from the main stream, parts once the
+  // tracked sets differ and moves the reception time by nanoseconds).
+  const auto fields = [](const std::string& v, std::string* head, double* delay_m, std::string* kind) {
+    std::istringstream in(v);
+    std::string d;
+    std::getline(in, *head, ',');
+    std::getline(in, d, ',');
+    std::getline(in, *kind, ',');
+    *delay_m = std::stod(d);
+  };
+  int common = 0;
+  for (const auto& [k, v] : na)
+    if (nc.count(k)) {
+      ++common;
+      std::string la, lc, ka, kc;
+      double da = 0.0, dc = 0.0;
+      fields(v, &la, &da, &ka);
+      fields(nc.at(k), &lc, &dc, &kc);
+      EXPECT_EQ(la, lc) << k;
+      EXPECT_EQ(ka, kc) << k;
+      EXPECT_NEAR(da, dc, 1e-3) << k;
+    }
+  ASSERT_GT(common, 1500);
+
+  // (t, sat) -> C/N0 of the first signal, from each obs.rnx.
+  const auto cn0 = [](const fs::path& obs) {
+    std::map<std::string, double> m;
+    ports::RinexObsReader r;
+    ports::ParseError perr;
+    EXPECT_TRUE(r.open(obs.string(), &perr)) << perr.to_string();
+    static ObsEpoch ep;
+    while (r.next(&ep, &perr))
+      for (int i = 0; i < ep.n; ++i) {
+        char name[4];
+        ep.sats[i].sat.to_rinex(name);
+        char key[48];
+        std::snprintf(key, sizeof key, "%.3f,%s", ep.time.to_seconds(), name);
+        m[key] = ep.sats[i].sig[0].cn0_dbhz;
+      }
+    return m;
+  };
+  const auto cc = cn0(base / "clean/gnss/obs.rnx"), ca = cn0(base / "urban/gnss/obs.rnx");
+  double los_sum = 0.0, los_sq = 0.0, refl_sum = 0.0;
+  int n_los = 0, n_refl = 0;
+  for (const auto& [k, v] : na) {
+    if (!nc.count(k) || !cc.count(k) || !ca.count(k)) continue;
+    const double d = ca.at(k) - cc.at(k);
+    if (v.rfind("1,", 0) == 0) {
+      los_sum += d;
+      los_sq += d * d;
+      ++n_los;
+    } else if (v.find("reflected") != std::string::npos) {
+      refl_sum += d;
+      ++n_refl;
+    }
+  }
+  ASSERT_GT(n_los, 500);
+  ASSERT_GT(n_refl, 200);
+  const double los_mean = los_sum / n_los, los_sd = std::sqrt(los_sq / n_los - los_mean * los_mean);
+  std::printf("urban - clean C/N0: LOS mean %.2f sd %.2f dB (n %d), reflected mean %.2f dB (n %d)\n", los_mean,
+              los_sd, n_los, refl_sum / n_refl, n_refl);
+  EXPECT_LT(std::fabs(los_mean), 1.5);  // per-track offsets of ~30 tracks: the mean wanders a little
+  EXPECT_GT(los_sd, 3.0);
+  EXPECT_LT(los_sd, 5.5);
+  EXPECT_LT(refl_sum / n_refl, 0.0);  // the wider loss is deeper on average (11 against 9 dB)
+  EXPECT_GT(refl_sum / n_refl, -5.0);
+  fs::remove_all(base);
+}
+
 // The folder must load with the project's own readers: strict dataset.yaml,
 // RINEX obs (one epoch per second, as many signals as nlos.csv rows), truth.
 TEST(SimRealData, DatasetLoadsWithProjectReaders) {
