@@ -173,6 +173,30 @@ void NlosPipeline::classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx
     if (v.cls == SatClass::kNlosCorrected) ++out->n_corrected;
   }
   demote_extended_wall_corrections(out, params_.extended_wall_min_usable, params_.extended_wall_min_los);
+  demote_unchecked_corrections(out, params_.correction_min_redundancy);
+}
+
+int demote_unchecked_corrections(EpochOutput* out, int min_redundancy) {
+  if (min_redundancy <= 0) return 0;
+  std::uint32_t systems = 0;  // constellations among the usable satellites: one clock each
+  for (int i = 0; i < out->n; ++i) {
+    const SatClass c = out->sats[i].cls;
+    if (c != SatClass::kNoEphemeris && c != SatClass::kBelowMask) systems |= system_bit(out->sats[i].sat.sys);
+  }
+  int clocks = 0;
+  for (std::uint32_t b = systems; b != 0; b &= b - 1) ++clocks;
+  if (out->n_usable - 3 - clocks >= min_redundancy) return 0;
+  int demoted = 0;
+  for (int i = 0; i < out->n; ++i) {
+    SatVerdict& v = out->sats[i];
+    if (v.cls != SatClass::kNlosCorrected) continue;
+    v.cls = SatClass::kNlosDeweighted;
+    v.has_delay = false;
+    v.delay_m = 0.0;
+    --out->n_corrected;
+    ++demoted;
+  }
+  return demoted;
 }
 
 int demote_extended_wall_corrections(EpochOutput* out, int min_usable, int min_los) {

@@ -96,6 +96,15 @@ const char* pipeline_params_problem(const PipelineParams& params);
 /// (PipelineParams::extended_wall_min_usable / _min_los). Returns how many were.
 int demote_extended_wall_corrections(EpochOutput* out, int min_usable, int min_los);
 
+/// Without spare measurements a correction cannot be checked and the geometry
+/// alone decides how far it moves the fix (with 3 + one clock per constellation
+/// unknowns, 6 satellites of GPS, Galileo and BDS fix the position exactly: a
+/// delay estimate a few metres off can move it hundreds of metres). In an epoch
+/// whose usable satellites exceed the unknowns by fewer than min_redundancy,
+/// every correction is de-weighted instead (PipelineParams::correction_min_redundancy).
+/// Returns how many were.
+int demote_unchecked_corrections(EpochOutput* out, int min_redundancy);
+
 class NlosPipeline {
  public:
   Status init(const PipelineParams& params, const MapStorageView& storage, const PipelineSensors& sensors);

@@ -40,6 +40,16 @@ struct PipelineParams {
   /// Skyray mode's figures are the same with or without it (its map calls most
   /// deep satellites LOS; the usable-count gate acts there) [-].
   int extended_wall_min_los = 4;
+  /// Corrections need spare measurements: with fewer than this many usable
+  /// satellites beyond the unknowns (3 + one clock per constellation) every
+  /// correction of the epoch is de-weighted instead (demote_unchecked_corrections).
+  /// With none to spare the residuals are zero, so validate_corrections cannot
+  /// test a delay, and the geometry alone decides how far it moves the fix (deep,
+  /// seed 2, urban C/N0: 6 satellites of 3 constellations, one delay 5 m short,
+  /// fix 113 -> 805 m off). 1: `deep` CR/WLS 0.971 -> 0.969 with the clean C/N0
+  /// model, 1.029 -> 0.998 with the urban one; `medium` unchanged (2: 0.969 / 0.996)
+  /// [-]. The paper preset sets 0.
+  int correction_min_redundancy = 1;
   /// Attitude/pose interpolation: extrapolating farther than this is reported [s]
   /// (dataset-format.md "says so when it must extrapolate more than 0.1 s").
   double max_extrapolation_s = 0.1;
@@ -121,6 +131,7 @@ struct PipelineParams {
     p.map = MapParams::paper();
     p.k_w = 0.75;
     p.validate_corrections = false;
+    p.correction_min_redundancy = 0;
     p.los_residual_limit_m = 0.0;
     p.nlos_clear_residual_m = 0.0;
     return p;

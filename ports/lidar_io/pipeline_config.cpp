@@ -46,7 +46,11 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
     const long line = v.Mark().line + 1;
     double d = 0.0;
     if (key == "mode") continue;
-    if (key == "extended_wall_min_usable") {
+    if (key == "correction_min_redundancy") {
+      if (!get(v, name, key, &params->correction_min_redundancy, err)) return false;
+      if (params->correction_min_redundancy < 0 || params->correction_min_redundancy > 20)
+        return fail(err, name, line, key, "must be in [0, 20] satellites");
+    } else if (key == "extended_wall_min_usable") {
       if (!get(v, name, key, &params->extended_wall_min_usable, err)) return false;
     } else if (key == "extended_wall_min_los") {
       if (!get(v, name, key, &params->extended_wall_min_los, err)) return false;

@@ -252,6 +252,17 @@ TEST(PipelineConfig, ModeOverridesAndUnknownKeys) {
     EXPECT_NE(map_params_problem(q.map), nullptr) << bad;  // a column walk bounded, a NaN tilt never silently on
     EXPECT_NE(pipeline_params_problem(q), nullptr) << bad;
   }
+  // No correction without a spare measurement (skyray), the paper's rules without the gate.
+  EXPECT_EQ(PipelineParams::skyray_mode().correction_min_redundancy, 1);
+  EXPECT_EQ(PipelineParams::paper_mode().correction_min_redundancy, 0);
+  ASSERT_TRUE(parse_pipeline_config("correction_min_redundancy: 3\n", "r.yaml", &p, &cap, &err)) << err.to_string();
+  EXPECT_EQ(p.correction_min_redundancy, 3);
+  for (const char* bad : {"correction_min_redundancy: -1\n", "correction_min_redundancy: 21\n"}) {
+    err = ParseError();
+    EXPECT_FALSE(parse_pipeline_config(bad, "r.yaml", &p, &cap, &err)) << bad;
+    EXPECT_EQ(err.field, "correction_min_redundancy") << bad;
+  }
+  err = ParseError();
   ASSERT_TRUE(parse_pipeline_config("map: {max_point_time_s: 2}\n", "t.yaml", &p, &cap, &err));
   ASSERT_NE(map_params_problem(p.map), nullptr);  // what skyray run reports before it starts
   EXPECT_NE(std::string(map_params_problem(p.map)).find("max_point_time_s"), std::string::npos);

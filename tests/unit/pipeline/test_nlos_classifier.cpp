@@ -142,6 +142,48 @@ TEST(NlosClassifier, EmptySkyAboveTheMapIsLosByDefault) {
 namespace skyray {
 namespace {
 
+// demote_unchecked_corrections: unknowns are 3 + one clock per constellation
+// among the usable satellites (not below the mask, with an ephemeris).
+TEST(CorrectionRedundancy, NoCorrectionWithoutASpareMeasurement) {
+  auto out = std::make_unique<EpochOutput>();
+  const GnssSystem sys[7] = {GnssSystem::kGps,    GnssSystem::kGalileo, GnssSystem::kBeidou, GnssSystem::kBeidou,
+                             GnssSystem::kBeidou, GnssSystem::kBeidou,  GnssSystem::kGps};
+  out->n = 7;
+  for (int i = 0; i < 7; ++i) {
+    out->sats[i].sat = SatId{sys[i], static_cast<std::uint8_t>(i + 1)};
+    out->sats[i].cls = SatClass::kLos;
+  }
+  out->sats[2].cls = SatClass::kNlosCorrected;
+  out->sats[2].has_delay = true;
+  out->sats[2].delay_m = 7.8;
+  out->sats[3].cls = SatClass::kNlosDeweighted;
+  out->sats[6].cls = SatClass::kBelowMask;  // not usable: GPS still counts through sats[0]
+  out->n_usable = 6;
+  out->n_nlos = 2;
+  out->n_corrected = 1;
+  // 6 usable of G, E, C: 3 + 3 unknowns, none to spare.
+  EXPECT_EQ(demote_unchecked_corrections(out.get(), 0), 0);  // off
+  EXPECT_EQ(demote_unchecked_corrections(out.get(), 1), 1);
+  EXPECT_EQ(out->sats[2].cls, SatClass::kNlosDeweighted);
+  EXPECT_FALSE(out->sats[2].has_delay);
+  EXPECT_EQ(out->sats[2].delay_m, 0.0);
+  EXPECT_EQ(out->sats[3].cls, SatClass::kNlosDeweighted);
+  EXPECT_EQ(out->n_corrected, 0);
+  // Galileo's only satellite below the mask, the second GPS one above it: 6 usable
+  // of G, C, one to spare.
+  out->sats[2].cls = SatClass::kNlosCorrected;
+  out->sats[2].has_delay = true;
+  out->sats[2].delay_m = 7.8;
+  out->n_corrected = 1;
+  out->sats[1].cls = SatClass::kBelowMask;
+  out->sats[6].cls = SatClass::kLos;
+  out->n_usable = 6;
+  EXPECT_EQ(demote_unchecked_corrections(out.get(), 1), 0);
+  EXPECT_EQ(out->sats[2].cls, SatClass::kNlosCorrected);
+  EXPECT_EQ(demote_unchecked_corrections(out.get(), 2), 1);
+  EXPECT_EQ(out->n_corrected, 0);
+}
+
 TEST(ExtendedWallGate, CorrectionsFromExtendedWallsNeedARedundantFix) {
   auto out = std::make_unique<EpochOutput>();
   out->n = 3;
