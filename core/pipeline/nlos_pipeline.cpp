@@ -176,6 +176,25 @@ void NlosPipeline::classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx
   demote_unchecked_corrections(out, params_.correction_min_redundancy);
 }
 
+namespace {
+
+/// Every correction (or only those from extended walls) becomes a de-weighting.
+int demote_corrections(EpochOutput* out, bool extended_only) {
+  int demoted = 0;
+  for (int i = 0; i < out->n; ++i) {
+    SatVerdict& v = out->sats[i];
+    if (v.cls != SatClass::kNlosCorrected || (extended_only && !v.extended_wall)) continue;
+    v.cls = SatClass::kNlosDeweighted;
+    v.has_delay = false;
+    v.delay_m = 0.0;
+    --out->n_corrected;
+    ++demoted;
+  }
+  return demoted;
+}
+
+}  // namespace
+
 int demote_unchecked_corrections(EpochOutput* out, int min_redundancy) {
   if (min_redundancy <= 0) return 0;
   std::uint32_t systems = 0;  // constellations among the usable satellites: one clock each
@@ -186,33 +205,13 @@ int demote_unchecked_corrections(EpochOutput* out, int min_redundancy) {
   int clocks = 0;
   for (std::uint32_t b = systems; b != 0; b &= b - 1) ++clocks;
   if (out->n_usable - 3 - clocks >= min_redundancy) return 0;
-  int demoted = 0;
-  for (int i = 0; i < out->n; ++i) {
-    SatVerdict& v = out->sats[i];
-    if (v.cls != SatClass::kNlosCorrected) continue;
-    v.cls = SatClass::kNlosDeweighted;
-    v.has_delay = false;
-    v.delay_m = 0.0;
-    --out->n_corrected;
-    ++demoted;
-  }
-  return demoted;
+  return demote_corrections(out, false);
 }
 
 int demote_extended_wall_corrections(EpochOutput* out, int min_usable, int min_los) {
   const int los = out->n_usable - static_cast<int>(out->n_nlos);  // usable satellites the map (or a label) calls LOS
   if (out->n_usable >= min_usable && los >= min_los) return 0;
-  int demoted = 0;
-  for (int i = 0; i < out->n; ++i) {
-    SatVerdict& v = out->sats[i];
-    if (v.cls != SatClass::kNlosCorrected || !v.extended_wall) continue;
-    v.cls = SatClass::kNlosDeweighted;
-    v.has_delay = false;
-    v.delay_m = 0.0;
-    --out->n_corrected;
-    ++demoted;
-  }
-  return demoted;
+  return demote_corrections(out, true);
 }
 
 Status NlosPipeline::process_epoch(const ObsEpoch& epoch, const NavView& nav, Span<const OracleLabel> oracle,
