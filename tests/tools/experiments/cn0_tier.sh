@@ -1,7 +1,7 @@
 #!/bin/bash
 # cn0_tier.sh <work-dir> <clean-work> <urban-work>
 #
-# The "second tier of (b)" experiment of docs/pipeline.md "Measured" item 10 (not in
+# The "second tier of (b)" experiment of docs/pipeline.md "Measured" item 11 (not in
 # the product: cn0_tier.patch next to this script holds its code and a test). A ray
 # the map calls LOS is marched again looking unobserved_tier_depth_voxels (64) down
 # and on above the window's top; if it then passes right above an occupied column
