@@ -46,9 +46,9 @@ struct PipelineParams {
   /// With none to spare the residuals are zero, so validate_corrections cannot
   /// test a delay, and the geometry alone decides how far it moves the fix (deep,
   /// seed 2, urban C/N0: 6 satellites of 3 constellations, one delay 5 m short,
-  /// fix 113 -> 805 m off). 1: `deep` CR/WLS 0.971 -> 0.969 with the clean C/N0
-  /// model, 1.029 -> 0.998 with the urban one; `medium` unchanged (2: 0.969 / 0.996)
-  /// [-]. The paper preset sets 0.
+  /// fix 113 -> 805 m off). 1: `deep` CR/WLS 0.972 -> 0.969 with the clean C/N0
+  /// model, 1.033 -> 0.999 with the urban one (docs/pipeline.md "Measured" item
+  /// 10); `medium` unchanged [-]. The paper preset sets 0.
   int correction_min_redundancy = 1;
   /// Attitude/pose interpolation: extrapolating farther than this is reported [s]
   /// (dataset-format.md "says so when it must extrapolate more than 0.1 s").
