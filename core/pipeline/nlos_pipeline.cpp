@@ -197,13 +197,13 @@ int demote_corrections(EpochOutput* out, bool extended_only) {
 
 int demote_unchecked_corrections(EpochOutput* out, int min_redundancy) {
   if (min_redundancy <= 0) return 0;
-  std::uint32_t systems = 0;  // constellations among the usable satellites: one clock each
+  bool clock_used[kNumClockStates] = {};  // the receiver clocks the solver estimates for the usable satellites
   for (int i = 0; i < out->n; ++i) {
     const SatClass c = out->sats[i].cls;
-    if (c != SatClass::kNoEphemeris && c != SatClass::kBelowMask) systems |= system_bit(out->sats[i].sat.sys);
+    if (c != SatClass::kNoEphemeris && c != SatClass::kBelowMask) clock_used[clock_state(out->sats[i].sat.sys)] = true;
   }
   int clocks = 0;
-  for (std::uint32_t b = systems; b != 0; b &= b - 1) ++clocks;
+  for (const bool used : clock_used) clocks += used ? 1 : 0;
   if (out->n_usable - 3 - clocks >= min_redundancy) return 0;
   return demote_corrections(out, false);
 }

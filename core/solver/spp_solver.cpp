@@ -32,16 +32,6 @@ constexpr double kChiSquare001[100] = {
     110,  112,  113,  114,  115,  116,  118,  119,  120,  122,  123,  125,  126,  127,  128,  129,  131,
     132,  133,  134,  135,  137,  138,  139,  140,  142,  143,  144,  145,  147,  148,  149};
 
-int clock_state(GnssSystem sys) {
-  switch (sys) {
-    case GnssSystem::kGlonass: return 1;
-    case GnssSystem::kGalileo: return 2;
-    case GnssSystem::kBeidou: return 3;
-    case GnssSystem::kNavic: return 4;
-    default: return 0;  // GPS, QZSS and SBAS share the GPS clock (RTKLIB b34)
-  }
-}
-
 // First ephemeris of the satellite in the table, as RTKLIB gettgd does.
 double first_group_delay_m(const NavView& nav, const SatId& sat, int type) {
   if (sat.sys == GnssSystem::kGlonass) {
@@ -82,6 +72,16 @@ double corrected_pseudorange_m(const SignalObs& s, const SatId& sat, const NavVi
 }
 
 }  // namespace
+
+int clock_state(GnssSystem sys) {
+  switch (sys) {
+    case GnssSystem::kGlonass: return 1;
+    case GnssSystem::kGalileo: return 2;
+    case GnssSystem::kBeidou: return 3;
+    case GnssSystem::kNavic: return 4;
+    default: return 0;  // GPS, QZSS and SBAS share the GPS clock (RTKLIB b34)
+  }
+}
 
 double chi_square_threshold(int dof) {
   if (dof < 1) return 0.0;

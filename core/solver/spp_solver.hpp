@@ -24,6 +24,9 @@ enum class GateMode : std::uint8_t { kRtklib, kNone };
 constexpr int kNumClockStates = 5;
 constexpr int kNumStates = 3 + kNumClockStates;
 
+/// The receiver clock state (0 .. kNumClockStates-1) a system's pseudoranges share.
+int clock_state(GnssSystem sys);
+
 struct SppOptions {
   SystemMask systems = system_bit(GnssSystem::kGps);
   double elevation_mask_rad = 15.0 * 3.1415926535897932 / 180.0;

@@ -182,6 +182,17 @@ TEST(CorrectionRedundancy, NoCorrectionWithoutASpareMeasurement) {
   EXPECT_EQ(out->sats[2].cls, SatClass::kNlosCorrected);
   EXPECT_EQ(demote_unchecked_corrections(out.get(), 2), 1);
   EXPECT_EQ(out->n_corrected, 0);
+  // QZSS shares the GPS receiver clock in the solver: a seventh usable satellite
+  // from it adds a spare measurement, not an unknown (G, C: 7 - 5 = 2).
+  out->sats[2].cls = SatClass::kNlosCorrected;
+  out->sats[2].has_delay = true;
+  out->sats[2].delay_m = 7.8;
+  out->n_corrected = 1;
+  out->sats[1].sat = SatId{GnssSystem::kQzss, 2};
+  out->sats[1].cls = SatClass::kLos;
+  out->n_usable = 7;
+  EXPECT_EQ(demote_unchecked_corrections(out.get(), 2), 0);
+  EXPECT_EQ(out->sats[2].cls, SatClass::kNlosCorrected);
 }
 
 TEST(ExtendedWallGate, CorrectionsFromExtendedWallsNeedARedundantFix) {
