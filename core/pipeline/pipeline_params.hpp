@@ -41,7 +41,7 @@ struct PipelineParams {
   /// deep satellites LOS; the usable-count gate acts there) [-].
   int extended_wall_min_los = 4;
   /// Corrections need spare measurements: with fewer than this many usable
-  /// satellites beyond the unknowns (3 + one clock per constellation) every
+  /// satellites beyond the unknowns (3 + one receiver clock per constellation; QZSS and SBAS share GPS's) every
   /// correction of the epoch is de-weighted instead (demote_unchecked_corrections).
   /// With none to spare the residuals are zero, so validate_corrections cannot
   /// test a delay, and the geometry alone decides how far it moves the fix (deep,
