@@ -10,12 +10,14 @@ Status FrameScratch::init(Span<std::uint32_t> index, Span<ScratchEntry> entries)
   mask_ = static_cast<std::uint32_t>(n - 1);
   for (std::uint32_t& i : index_) i = 0;
   n_used_ = 0;
+  clear_recent();
   return Status::kOk;
 }
 
 void FrameScratch::reset() {
   for (std::uint32_t i = 0; i < n_used_; ++i) index_[entries_[i].slot] = 0;
   n_used_ = 0;
+  clear_recent();
 }
 
 ScratchEntry* FrameScratch::new_entry(std::uint64_t key, std::uint32_t slot) {
@@ -47,11 +49,10 @@ ScratchEntry* FrameScratch::slot_for(std::uint64_t key, bool* created) {
   return nullptr;
 }
 
-ScratchEntry* FrameScratch::add(std::uint64_t key, const std::int32_t off_cm[3]) {
+ScratchEntry* FrameScratch::add_slow(std::uint64_t key, RecentSlot* r) {
   bool created = false;
   ScratchEntry* e = slot_for(key, &created);
-  if (e == nullptr) return nullptr;
-  accumulate(e, off_cm);
+  if (e != nullptr) *r = RecentSlot{key, static_cast<std::uint32_t>(e - entries_.data())};
   return e;
 }
 

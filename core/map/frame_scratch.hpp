@@ -38,7 +38,18 @@ class FrameScratch {
   Status init(Span<std::uint32_t> index, Span<ScratchEntry> entries);
   void reset();
   /// Adds one point; returns the entry or nullptr when the key budget is exhausted.
-  ScratchEntry* add(std::uint64_t key, const std::int32_t off_cm[3]);
+  /// A small direct-mapped cache of recent keys is checked before the hash
+  /// probe: a laser's next return (one firing later, 32 returns on in a
+  /// Velodyne sweep) mostly falls in the same voxel, while the returns in
+  /// between are the other lasers' (interleaved elevations, other voxels), so
+  /// the last key alone hit 8 % of the adds and 64 slots hit 82 % (callgrind,
+  /// the bench street, session 20), sparing the probe's two random loads.
+  ScratchEntry* add(std::uint64_t key, const std::int32_t off_cm[3]) {
+    RecentSlot& r = recent_[recent_slot(key)];
+    ScratchEntry* e = r.key == key ? &entries_[r.entry] : add_slow(key, &r);
+    if (e != nullptr) accumulate(e, off_cm);
+    return e;
+  }
   /// True if the key was already present (downsampling use: insert-if-absent).
   bool test_and_set(std::uint64_t key);
   ScratchEntry* find(std::uint64_t key);
@@ -49,6 +60,21 @@ class FrameScratch {
 
  private:
   ScratchEntry* slot_for(std::uint64_t key, bool* created);
+  struct RecentSlot {
+    std::uint64_t key = kEmptyVoxelWord;
+    std::uint32_t entry = 0;
+  };
+  static constexpr unsigned kRecentBits = 6;
+  /// One Fibonacci multiply, not direct_mapped_slot(): a sweep's keys in flight
+  /// are near-arithmetic runs, which it spreads evenly over the slots (82 % hits
+  /// on the bench street against 74 % with the two-multiply hash).
+  static std::uint32_t recent_slot(std::uint64_t key) {
+    return static_cast<std::uint32_t>((key * 0x9E3779B97F4A7C15ULL) >> (64 - kRecentBits));
+  }
+  ScratchEntry* add_slow(std::uint64_t key, RecentSlot* r);
+  void clear_recent() {
+    for (RecentSlot& r : recent_) r = RecentSlot{};
+  }
   ScratchEntry* new_entry(std::uint64_t key, std::uint32_t slot);
   static void accumulate(ScratchEntry* e, const std::int32_t off_cm[3]) {
     ++e->count;
@@ -58,6 +84,7 @@ class FrameScratch {
   Span<ScratchEntry> entries_;
   std::uint32_t mask_ = 0;
   std::uint32_t n_used_ = 0;
+  RecentSlot recent_[1 << kRecentBits];  ///< keys of recent add()s, emptied by reset()
 };
 
 }  // namespace skyray

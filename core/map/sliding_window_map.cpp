@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/common/always_inline.hpp"
+#include "core/map/cm_voxel_lattice.hpp"
 #include "core/map/voxel_dda.hpp"
 
 namespace skyray {
@@ -25,46 +26,34 @@ bool usable_rotation(const Eigen::Quaterniond& q, double tol, Eigen::Matrix3d* r
   return true;
 }
 
-/// Voxel index of map coordinate c_m and the point's offset from the voxel's
-/// min corner [cm], per axis and inline (as out-of-line members, the key and
-/// offset computations were a tenth of the insert time in perf).
-inline void locate_axis(double c_m, double inv_voxel, double v_m, std::int32_t* k, std::int32_t* off_cm) {
-  *k = voxel_index(c_m, inv_voxel);
-  *off_cm = fast_round((c_m - *k * v_m) * 100.0);
-}
-
-/// Voxel and offsets of a packed point (origin + 0.01 * cm, as unpack() computes it).
-inline void locate_stored(const Eigen::Vector3d& origin_m, const PackedPoint& pp, double inv_voxel, double v_m,
-                          VoxelKey* k, std::int32_t off_cm[3]) {
-  locate_axis(origin_m.x() + 0.01 * pp.x_cm, inv_voxel, v_m, &k->x, &off_cm[0]);
-  locate_axis(origin_m.y() + 0.01 * pp.y_cm, inv_voxel, v_m, &k->y, &off_cm[1]);
-  locate_axis(origin_m.z() + 0.01 * pp.z_cm, inv_voxel, v_m, &k->z, &off_cm[2]);
-}
-
 /// How far ahead the grid update loops prefetch table slots: each distinct
 /// voxel of a frame is a random access into a table of several MB.
 constexpr std::uint32_t kPrefetchAhead = 8;
 
 /// Tangent of the frame's highest beam (returns and no-return directions):
-/// the top of its field of view (beyond-paper (b)). Only rising beams need
-/// the division; sqrt/div per point were a tenth of the insert in perf.
+/// the top of its field of view (beyond-paper (b)). Rising beams compare
+/// z^2 / rh^2 cross-multiplied: the sqrt and the division per point were a
+/// tenth of the insert's per-point pass in perf, and one division at the end remains.
 double max_beam_tan(const LidarFrameInput& in) {
-  double best_sq = -1.0;  // max z^2 / rh^2 over beams with z > 0
+  double best_z2 = -1.0, best_rh2 = 1.0;  // max z^2 / rh^2 over beams with z > 0 (as a fraction)
   double best_neg = -1e300;  // max z / rh when no beam rises (not a real sensor, kept exact)
   const auto upd = [&](const LidarPoint& lp) {
     const double rh2 = double{lp.x_m} * lp.x_m + double{lp.y_m} * lp.y_m;
     if (!(rh2 > 1e-6) || !std::isfinite(rh2) || !std::isfinite(lp.z_m)) return;
     if (lp.z_m > 0.0f) {
-      const double q = double{lp.z_m} * lp.z_m / rh2;
-      if (q > best_sq) best_sq = q;
-    } else if (best_sq < 0.0) {
+      const double z2 = double{lp.z_m} * lp.z_m;
+      if (z2 * best_rh2 > best_z2 * rh2) {
+        best_z2 = z2;
+        best_rh2 = rh2;
+      }
+    } else if (best_z2 < 0.0) {
       const double t = lp.z_m / std::sqrt(rh2);
       if (t > best_neg) best_neg = t;
     }
   };
   for (const LidarPoint& lp : in.points) upd(lp);
   for (const LidarPoint& lp : in.no_return_dirs) upd(lp);
-  return best_sq >= 0.0 ? std::sqrt(best_sq) : best_neg;
+  return best_z2 >= 0.0 ? std::sqrt(best_z2 / best_rh2) : best_neg;
 }
 
 /// uz < tan_max * |(ux, uy)| with |(ux, uy)| > 1 mm, without a sqrt where the signs decide.
@@ -98,10 +87,15 @@ struct PointFilter {
   }
 };
 
-/// A kept point rotated into the map frame and packed as cm offsets from the sensor.
+/// A kept point rotated into the map frame and packed as cm offsets from the
+/// sensor. Written out in scalars: as an Eigen product gcc -O2 called the 3x3
+/// evaluation out of line per return (a tenth of the insert's instructions in
+/// callgrind, session 20), as it did for SweepDeskew.
 SKYRAY_ALWAYS_INLINE PackedPoint pack_point(const Eigen::Matrix3d& r, double x, double y, double z) {
-  const Eigen::Vector3d rel = r * Eigen::Vector3d(x, y, z);
-  return PackedPoint{to_cm16(rel.x()), to_cm16(rel.y()), to_cm16(rel.z())};
+  const double rx = r(0, 0) * x + r(0, 1) * y + r(0, 2) * z;
+  const double ry = r(1, 0) * x + r(1, 1) * y + r(1, 2) * z;
+  const double rz = r(2, 0) * x + r(2, 1) * y + r(2, 2) * z;
+  return PackedPoint{to_cm16(rx), to_cm16(ry), to_cm16(rz)};
 }
 
 /// Motion compensation of a frame's returns (sweep_motion.hpp): off for a
@@ -150,7 +144,8 @@ const char* frame_timing_problem(const LidarFrameInput& in, const MapParams& p) 
 }  // namespace
 
 const char* map_params_problem(const MapParams& p) {
-  if (!(p.voxel_size_m >= 0.05 && p.voxel_size_m <= 2.0)) return "map.voxel_size_m must be in [0.05, 2] m";
+  // Whole centimetres: packed points lie on a cm lattice, so voxelising them is exact integer arithmetic (cm_voxel_lattice.hpp).
+  if (whole_voxel_cm(p.voxel_size_m) == 0) return "map.voxel_size_m must be a whole number of cm in [0.05, 2] m";
   if (!(p.min_range_m >= 0.0)) return "map.min_range_m must be >= 0";
   if (!(p.max_range_m > p.min_range_m && p.max_range_m <= 300.0)) return "map.max_range_m must be in (min_range_m, 300] m";
   if (!(p.step_m > 0.0)) return "map.step_m must be > 0";
@@ -201,6 +196,7 @@ Status SlidingWindowMap::init(const MapParams& params, const MapStorageView& s) 
   }
   params_ = params;
   inv_voxel_ = 1.0 / params.voxel_size_m;
+  voxel_cm_ = whole_voxel_cm(params.voxel_size_m);
   Status st = grid_.init(s.slots, s.bricks, s.brick_slots, params.max_probe, params.max_load);
   if (st != Status::kOk) return st;
   st = ring_.init(s.frames, s.voxels, s.voxels_per_frame);
@@ -307,6 +303,8 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
   const bool fov_mark = params_.unobserved_outcome && params_.fov_marks_observed_top;
   const double fov_tan_max = fov_mark ? max_beam_tan(in) : -1e300;
   const Eigen::Vector3d raise_s = r.transpose().col(2) * (params_.fov_top_margin_voxels * params_.voxel_size_m);
+  CmVoxelLattice lattice;
+  lattice.init(rec.origin_m, rec.origin_key, voxel_cm_);
 
   // Pass 1: filter (in L as the return was measured), de-skew, rotate, pack and group by voxel.
   const FrameDeskew dsk(in, params_);
@@ -341,7 +339,7 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
     VoxelKey k;
     std::int32_t off[3];
     // The point as the map frame sees it (origin + cm offsets), its voxel and in-voxel offsets.
-    locate_stored(rec.origin_m, pp, inv_voxel_, params_.voxel_size_m, &k, off);
+    lattice.locate(pp, &k, off);
     ScratchEntry* ge = group_.add(pack_voxel_key(k), off);
     if (ge == nullptr) { ++rep.truncated; continue; }  // unreachable: <= cap distinct keys
     if (fov_mark) {
@@ -465,7 +463,11 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
       continue;
     }
     if (cur != nullptr && brick_has(*cur, dda.key)) {
-      grid_.carve(dda.key, seq);
+      // A voxel whose effective count is already 0 (carved or retired before)
+      // stays so: carving it again would only renew a free_seq that is read as
+      // "!= 0" alone, and costs a probe of the voxel table. Most carved voxels
+      // are such repeats (every frame carves the same street).
+      if (brick_nibble(*cur, dda.key) != 0) grid_.carve(dda.key, seq);
     } else if (unobs) {
       // An empty voxel seen free: tell the nearest occupied voxel below (within
       // the column depth the march looks down, and this brick or the one below)

@@ -138,6 +138,7 @@ class SlidingWindowMap {
 
   MapParams params_;
   double inv_voxel_ = 2.0;
+  std::int32_t voxel_cm_ = 50;  ///< voxel edge in whole cm (map_params_problem enforces it)
   VoxelGrid grid_;
   FrameRing ring_;
   FrameScratch group_;

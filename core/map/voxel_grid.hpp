@@ -25,7 +25,8 @@ struct VoxelSlot {
   std::uint32_t count = 0;              ///< points of the window inside this voxel
   std::uint32_t hit_seq = 0;            ///< sequence number of the newest frame that hit it
   /// Frame whose beam crossed the voxel after its last hit (carving); 0 = not
-  /// carved. A new hit resets it: the newest evidence wins.
+  /// carved. A new hit resets it: the newest evidence wins. Read only as
+  /// "!= 0", so the carve may skip a voxel already carved (carve_beam).
   std::uint32_t free_seq = 0;
   /// Newest frame whose beam crossed the (empty) voxel directly above; 0 = never
   /// (beyond-paper (b): "is the space above this column observed?").
