@@ -2,6 +2,7 @@
 add_library(skyray_map STATIC
   voxel_grid.cpp
   frame_ring.cpp
+  beam_top.cpp
   frame_scratch.cpp
   sliding_window_map.cpp
   sweep_motion.cpp

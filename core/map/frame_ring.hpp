@@ -105,6 +105,15 @@ inline std::uint32_t frame_voxel_records(std::uint32_t count, const std::int32_t
 /// totals are split between its records does not matter).
 inline void frame_voxel_split(const std::int16_t dk[3], std::uint32_t count, const std::int32_t sum_cm[3],
                               std::uint32_t n, FrameVoxel* out) {
+  if (n == 1) {  // nearly every voxel: no runtime divisions (four per record below)
+    FrameVoxel& v = out[0];
+    for (int a = 0; a < 3; ++a) {
+      v.dk[a] = dk[a];
+      v.sum_cm[a] = static_cast<std::uint16_t>(sum_cm[a]);
+    }
+    v.count = static_cast<std::uint16_t>(count);
+    return;
+  }
   for (std::uint32_t i = 0; i < n; ++i) {
     FrameVoxel& v = out[i];
     for (int a = 0; a < 3; ++a) {

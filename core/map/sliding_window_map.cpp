@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/common/always_inline.hpp"
+#include "core/map/beam_top.hpp"
 #include "core/map/cm_voxel_lattice.hpp"
 #include "core/map/voxel_dda.hpp"
 
@@ -30,32 +31,6 @@ bool usable_rotation(const Eigen::Quaterniond& q, double tol, Eigen::Matrix3d* r
 /// voxel of a frame is a random access into a table of several MB.
 constexpr std::uint32_t kPrefetchAhead = 8;
 
-/// Tangent of the frame's highest beam (returns and no-return directions):
-/// the top of its field of view (beyond-paper (b)). Rising beams compare
-/// z^2 / rh^2 cross-multiplied: the sqrt and the division per point were a
-/// tenth of the insert's per-point pass in perf, and one division at the end remains.
-double max_beam_tan(const LidarFrameInput& in) {
-  double best_z2 = -1.0, best_rh2 = 1.0;  // max z^2 / rh^2 over beams with z > 0 (as a fraction)
-  double best_neg = -1e300;  // max z / rh when no beam rises (not a real sensor, kept exact)
-  const auto upd = [&](const LidarPoint& lp) {
-    const double rh2 = double{lp.x_m} * lp.x_m + double{lp.y_m} * lp.y_m;
-    if (!(rh2 > 1e-6) || !std::isfinite(rh2) || !std::isfinite(lp.z_m)) return;
-    if (lp.z_m > 0.0f) {
-      const double z2 = double{lp.z_m} * lp.z_m;
-      if (z2 * best_rh2 > best_z2 * rh2) {
-        best_z2 = z2;
-        best_rh2 = rh2;
-      }
-    } else if (best_z2 < 0.0) {
-      const double t = lp.z_m / std::sqrt(rh2);
-      if (t > best_neg) best_neg = t;
-    }
-  };
-  for (const LidarPoint& lp : in.points) upd(lp);
-  for (const LidarPoint& lp : in.no_return_dirs) upd(lp);
-  return best_z2 >= 0.0 ? std::sqrt(best_z2 / best_rh2) : best_neg;
-}
-
 /// uz < tan_max * |(ux, uy)| with |(ux, uy)| > 1 mm, without a sqrt where the signs decide.
 inline bool below_top_beam(double ux, double uy, double uz, double tan_max) {
   const double rh2 = ux * ux + uy * uy;
@@ -76,9 +51,11 @@ struct PointFilter {
         max_r2(prm.max_range_m * prm.max_range_m),
         ground_z(-prm.lidar_height_m + prm.ground_band_m) {}
   SKYRAY_ALWAYS_INLINE PointVerdict operator()(double x, double y, double z) const {
-    if (!finite3(x, y, z)) return PointVerdict::kNonfinite;
+    // A NaN or infinite coordinate makes r2 NaN or infinite, which fails the
+    // range test: finiteness is only told apart on that path (three tests
+    // fewer per return, the same verdict for every input).
     const double r2 = x * x + y * y + z * z;
-    if (r2 < min_r2 || r2 > max_r2) return PointVerdict::kOutOfRange;
+    if (!(r2 >= min_r2 && r2 <= max_r2)) return finite3(x, y, z) ? PointVerdict::kOutOfRange : PointVerdict::kNonfinite;
     if (x >= p->ego_min_x_m && x <= p->ego_max_x_m && y >= p->ego_min_y_m && y <= p->ego_max_y_m &&
         z >= p->ego_min_z_m && z <= p->ego_max_z_m)
       return PointVerdict::kEgo;

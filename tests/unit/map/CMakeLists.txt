@@ -17,3 +17,4 @@ skyray_add_gtest(test_map_transient_range SOURCES test_map_transient_range.cpp L
 skyray_add_gtest(test_voxel_dda SOURCES test_voxel_dda.cpp LIBS skyray_map LABELS map)
 skyray_add_gtest(test_frame_ring SOURCES test_frame_ring.cpp LIBS skyray_map LABELS map)
 skyray_add_gtest(test_cm_voxel_lattice SOURCES test_cm_voxel_lattice.cpp LIBS skyray_map LABELS map)
+skyray_add_gtest(test_beam_top SOURCES test_beam_top.cpp LIBS skyray_map LABELS map)

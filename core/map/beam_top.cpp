@@ -1,0 +1,37 @@
+#include "core/map/beam_top.hpp"
+
+#include <cmath>
+
+namespace skyray {
+
+double max_beam_tan(const LidarFrameInput& in) {
+  // Rising beams first: z > 0 is false for NaN and rejects most returns with
+  // one compare. Only a frame without any rising beam (not a real sensor,
+  // kept exact) needs the max of z / rh over all beams.
+  double best_z2 = -1.0, best_rh2 = 1.0;  // max z^2 / rh^2 over beams with z > 0 (as a fraction)
+  const auto rising = [&](const LidarPoint& lp) {
+    if (!(lp.z_m > 0.0f)) return;
+    const double rh2 = double{lp.x_m} * lp.x_m + double{lp.y_m} * lp.y_m;
+    if (!(rh2 > 1e-6) || !std::isfinite(rh2) || !std::isfinite(lp.z_m)) return;
+    const double z2 = double{lp.z_m} * lp.z_m;
+    if (z2 * best_rh2 > best_z2 * rh2) {
+      best_z2 = z2;
+      best_rh2 = rh2;
+    }
+  };
+  for (const LidarPoint& lp : in.points) rising(lp);
+  for (const LidarPoint& lp : in.no_return_dirs) rising(lp);
+  if (best_z2 >= 0.0) return std::sqrt(best_z2 / best_rh2);
+  double best_neg = -1e300;  // max z / rh when no beam rises
+  const auto level = [&](const LidarPoint& lp) {
+    const double rh2 = double{lp.x_m} * lp.x_m + double{lp.y_m} * lp.y_m;
+    if (!(rh2 > 1e-6) || !std::isfinite(rh2) || !std::isfinite(lp.z_m)) return;
+    const double t = lp.z_m / std::sqrt(rh2);
+    if (t > best_neg) best_neg = t;
+  };
+  for (const LidarPoint& lp : in.points) level(lp);
+  for (const LidarPoint& lp : in.no_return_dirs) level(lp);
+  return best_neg;
+}
+
+}  // namespace skyray
