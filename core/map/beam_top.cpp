@@ -3,6 +3,16 @@
 #include <cmath>
 
 namespace skyray {
+namespace {
+
+/// Squared horizontal length of beam lp into *rh2; false for a beam that does
+/// not count (1 mm or less horizontally, or not finite).
+bool horizontal_sq(const LidarPoint& lp, double* rh2) {
+  *rh2 = double{lp.x_m} * lp.x_m + double{lp.y_m} * lp.y_m;
+  return *rh2 > 1e-6 && std::isfinite(*rh2) && std::isfinite(lp.z_m);
+}
+
+}  // namespace
 
 double max_beam_tan(const LidarFrameInput& in) {
   // Rising beams first: z > 0 is false for NaN and rejects most returns with
@@ -10,9 +20,8 @@ double max_beam_tan(const LidarFrameInput& in) {
   // kept exact) needs the max of z / rh over all beams.
   double best_z2 = -1.0, best_rh2 = 1.0;  // max z^2 / rh^2 over beams with z > 0 (as a fraction)
   const auto rising = [&](const LidarPoint& lp) {
-    if (!(lp.z_m > 0.0f)) return;
-    const double rh2 = double{lp.x_m} * lp.x_m + double{lp.y_m} * lp.y_m;
-    if (!(rh2 > 1e-6) || !std::isfinite(rh2) || !std::isfinite(lp.z_m)) return;
+    double rh2 = 0.0;
+    if (!(lp.z_m > 0.0f) || !horizontal_sq(lp, &rh2)) return;
     const double z2 = double{lp.z_m} * lp.z_m;
     if (z2 * best_rh2 > best_z2 * rh2) {
       best_z2 = z2;
@@ -24,8 +33,8 @@ double max_beam_tan(const LidarFrameInput& in) {
   if (best_z2 >= 0.0) return std::sqrt(best_z2 / best_rh2);
   double best_neg = -1e300;  // max z / rh when no beam rises
   const auto level = [&](const LidarPoint& lp) {
-    const double rh2 = double{lp.x_m} * lp.x_m + double{lp.y_m} * lp.y_m;
-    if (!(rh2 > 1e-6) || !std::isfinite(rh2) || !std::isfinite(lp.z_m)) return;
+    double rh2 = 0.0;
+    if (!horizontal_sq(lp, &rh2)) return;
     const double t = lp.z_m / std::sqrt(rh2);
     if (t > best_neg) best_neg = t;
   };

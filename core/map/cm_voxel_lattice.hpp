@@ -35,16 +35,16 @@ class CmVoxelLattice {
     // ceil(2^32 / V): floor(u * m / 2^32) = floor(u / V) for every u < 2^17
     // (the error u (m - 2^32/V) / 2^32 < 2^-15 stays below 1/V).
     magic_ = ((std::uint64_t{1} << 32) + static_cast<std::uint64_t>(voxel_cm) - 1) / static_cast<std::uint64_t>(voxel_cm);
-    // bias_voxels_ * V >= 2^15 + V: u = pp + F + bias is never negative (pp >= -2^15, F >= -1).
-    bias_voxels_ = (32768 + 2 * voxel_cm) / voxel_cm;
+    // bias * V >= 2^15 + V: u = pp + F + bias * V is never negative (pp >= -2^15, F >= -1).
+    const std::int32_t bias = (32768 + 2 * voxel_cm) / voxel_cm;
     const double origin_cm[3] = {origin_m.x() * 100.0, origin_m.y() * 100.0, origin_m.z() * 100.0};
     const std::int32_t key[3] = {origin_key.x, origin_key.y, origin_key.z};
     for (int a = 0; a < 3; ++a) {
       // Offset of the origin from its voxel's min corner [cm], in [0, V) up to rounding.
       const double f_cm = origin_cm[a] - static_cast<double>(key[a]) * voxel_cm;
       const std::int32_t whole = fast_floor(f_cm);
-      base_[a] = whole + bias_voxels_ * voxel_cm;
-      key0_[a] = key[a] - bias_voxels_;
+      base_[a] = whole + bias * voxel_cm;
+      key0_[a] = key[a] - bias;
       // The offset is rounded half up from rem + frac: +1 exactly when frac >= 0.5.
       round_up_[a] = f_cm - whole >= 0.5 ? 1 : 0;
     }
@@ -68,7 +68,6 @@ class CmVoxelLattice {
 
   std::int32_t v_cm_ = 50;
   std::uint64_t magic_ = 0;
-  std::int32_t bias_voxels_ = 0;
   std::int32_t base_[3] = {0, 0, 0};
   std::int32_t key0_[3] = {0, 0, 0};
   std::int32_t round_up_[3] = {0, 0, 0};
