@@ -617,7 +617,7 @@ MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3
   const auto max_iter = static_cast<std::uint32_t>(3.0 * prm.max_distance_m / v) + 8u;
   std::uint32_t written = 0;
   for (std::uint32_t it = 0; it < max_iter && dda.t_m <= prm.max_distance_m; ++it) {
-    if (climbing && dda.key.z > top) {
+    if (climbing && dda.k[2] > top) {
       r.left_top = true;
       r.distance_m = dda.t_m;
       break;
@@ -625,10 +625,10 @@ MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3
     ++r.steps;
     // (b): a climbing ray over an occupied column must look down into it; asked
     // only of an empty brick (an occupied one is traversed anyway).
-    if (!g.brick_occupied(dda.key) &&
-        !(prm.unobserved_outcome && climbing && column_bricks_below(g, dda.key, prm.unobserved_column_depth))) {
-      const Eigen::Vector3d lo((dda.key.x >> kBrickShift) * brick_m, (dda.key.y >> kBrickShift) * brick_m,
-                               (dda.key.z >> kBrickShift) * brick_m);
+    if (!g.brick_occupied(dda.key()) &&
+        !(prm.unobserved_outcome && climbing && column_bricks_below(g, dda.key(), prm.unobserved_column_depth))) {
+      const Eigen::Vector3d lo((dda.k[0] >> kBrickShift) * brick_m, (dda.k[1] >> kBrickShift) * brick_m,
+                               (dda.k[2] >> kBrickShift) * brick_m);
       const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m);
       const double t_exit = ray_box_exit_m(o, u, lo, hi);
       if (climbing && u.z() > 0.0) {
@@ -642,27 +642,27 @@ MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3
         }
       }
       if (!(t_exit <= prm.max_distance_m)) break;
-      dda.init(o, u, t_exit + 1e-6, v);
+      dda.restart(o, u, t_exit + 1e-6, v);
       const double entered = dda.entry_m();
       if (entered > start_m && entered < dda.t_m) dda.t_m = entered;  // as an unskipped traversal reports it
       continue;
     }
-    std::uint32_t c = cache.nibble(dda.key);
+    std::uint32_t c = cache.nibble(dda.key());
     // A saturated nibble is a lower bound; the exact count is needed for a
     // block (its count), the profile, or a threshold of 15 or more.
-    if (c == kNibbleSaturated) c = cache.effective(dda.key);
+    if (c == kNibbleSaturated) c = cache.effective(dda.key());
     if (written < profile.size()) profile[written++] = static_cast<std::uint16_t>(c > 65535u ? 65535u : c);
-    const VoxelSlot* s = c > prm.dda_count_threshold ? g.find(dda.key) : nullptr;
+    const VoxelSlot* s = c > prm.dda_count_threshold ? g.find(dda.key()) : nullptr;
     if (s != nullptr) {
       r.outcome = RayOutcome::kNlos;
       r.distance_m = dda.t_m;
       r.blocking_count = c;
-      r.blocking_point_m = Eigen::Vector3d(dda.key.x * v, dda.key.y * v, dda.key.z * v) +
+      r.blocking_point_m = Eigen::Vector3d(dda.k[0] * v, dda.k[1] * v, dda.k[2] * v) +
                            0.01 / c * Eigen::Vector3d(s->sum_cm[0], s->sum_cm[1], s->sum_cm[2]);
       break;
     }
     if (prm.unobserved_outcome && climbing && c == 0 && dda.t_m * hz >= prm.unobserved_min_distance_m &&
-        unobserved_above_column(*map_, prm, dda.key, &cache, &r.column_top)) {
+        unobserved_above_column(*map_, prm, dda.key(), &cache, &r.column_top)) {
       r.outcome = RayOutcome::kLikelyBlocked;
       r.distance_m = dda.t_m;
       r.blocking_point_m = o + dda.t_m * u;

@@ -29,7 +29,9 @@ bool usable_rotation(const Eigen::Quaterniond& q, double tol, Eigen::Matrix3d* r
 
 /// How far ahead the grid update loops prefetch table slots: each distinct
 /// voxel of a frame is a random access into a table of several MB.
-constexpr std::uint32_t kPrefetchAhead = 8;
+constexpr std::uint32_t kPrefetchAhead = 32;
+/// An absent brick for carve_beam: no voxel occupied, so its column bits are 0.
+constexpr BrickSlot kNoBrick{};
 
 /// uz < tan_max * |(ux, uy)| with |(ux, uy)| > 1 mm, without a sqrt where the signs decide.
 inline bool below_top_beam(double ux, double uy, double uz, double tan_max) {
@@ -174,6 +176,15 @@ Status SlidingWindowMap::init(const MapParams& params, const MapStorageView& s) 
   params_ = params;
   inv_voxel_ = 1.0 / params.voxel_size_m;
   voxel_cm_ = whole_voxel_cm(params.voxel_size_m);
+  // carve_beam's look-down masks (b): for a voxel at z index in_brick of its
+  // brick, the voxels 1..d below it as bits of the 16-bit column word (the brick
+  // below, then this one), d = min(unobserved_column_depth, in_brick + 8).
+  for (std::int32_t in_brick = 0; in_brick < (1 << kBrickShift); ++in_brick) {
+    constexpr std::int32_t kEdge = 1 << kBrickShift;
+    const auto depth = static_cast<std::int32_t>(std::min<std::uint32_t>(params.unobserved_column_depth, 2 * kEdge));
+    const std::int32_t d_max = std::min(depth, in_brick + kEdge);
+    look_down_mask_[static_cast<std::size_t>(in_brick)] = bit_range(in_brick + kEdge - d_max, in_brick + kEdge - 1);
+  }
   Status st = grid_.init(s.slots, s.bricks, s.brick_slots, params.max_probe, params.max_load);
   if (st != Status::kOk) return st;
   st = ring_.init(s.frames, s.voxels, s.voxels_per_frame);
@@ -411,66 +422,66 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
   const double v = params_.voxel_size_m;
   const double brick_m = v * (1 << kBrickShift);
   const bool unobs = params_.unobserved_outcome;
-  const auto depth = static_cast<std::int32_t>(params_.unobserved_column_depth);
   VoxelDda dda;
   dda.init(o, u, 0.0, v);
-  std::uint64_t visits = 0;
-  // Bricks of the current voxel and of the one below it, looked up once per brick change.
-  VoxelKey cur_b{INT32_MIN, INT32_MIN, INT32_MIN};
-  const BrickSlot* cur = nullptr;
-  const BrickSlot* below_brick = nullptr;
+  // Bricks of the current voxel and of the one below it, looked up once per
+  // brick entered; an absent one is kNoBrick (no bits), so the per-voxel tests
+  // below need no null checks.
+  const BrickSlot* cur = &kNoBrick;
+  const BrickSlot* below_brick = &kNoBrick;
+  bool entered = true;  // the traversal is in a brick not looked up yet
   // Bounded: each iteration advances at least one voxel or one whole brick.
+  // Every iteration is one visit (the return value).
   const auto max_iter = static_cast<std::uint32_t>(3.0 * length_m / v) + 8u;
-  for (std::uint32_t it = 0; it < max_iter && dda.t_m < length_m; ++it) {
-    ++visits;
-    const VoxelKey bk = brick_of(dda.key);
-    if (bk != cur_b) {
-      cur_b = bk;
-      cur = grid_.brick_occupied(dda.key) ? grid_.find_brick(dda.key) : nullptr;
-      const VoxelKey under{dda.key.x, dda.key.y, dda.key.z - (1 << kBrickShift)};
-      below_brick = unobs && grid_.brick_occupied(under) ? grid_.find_brick(under) : nullptr;
+  std::uint32_t it = 0;
+  for (; it < max_iter && dda.t_m < length_m; ++it) {
+    if (entered) {
+      const BrickSlot* here = grid_.brick_occupied(dda.key()) ? grid_.find_brick(dda.key()) : nullptr;
+      const VoxelKey under{dda.k[0], dda.k[1], dda.k[2] - (1 << kBrickShift)};
+      const BrickSlot* down = unobs && grid_.brick_occupied(under) ? grid_.find_brick(under) : nullptr;
+      if (here == nullptr && down == nullptr) {
+        // Nothing to carve or to mark here: jump to where the ray leaves the brick.
+        const VoxelKey bk = brick_of(dda.key());
+        const Eigen::Vector3d lo(bk.x * brick_m, bk.y * brick_m, bk.z * brick_m);
+        const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m);
+        const double t_exit = ray_box_exit_m(o, u, lo, hi);
+        if (!(t_exit < length_m)) return it + 1u;
+        dda.restart(o, u, t_exit + 1e-6, v);
+        continue;  // still `entered`: the restart's brick is looked up next
+      }
+      cur = here != nullptr ? here : &kNoBrick;
+      below_brick = down != nullptr ? down : &kNoBrick;
+      entered = false;
     }
-    if (cur == nullptr && below_brick == nullptr) {
-      // Nothing to carve or to mark here: jump to where the ray leaves the brick.
-      const Eigen::Vector3d lo(bk.x * brick_m, bk.y * brick_m, bk.z * brick_m);
-      const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m);
-      const double t_exit = ray_box_exit_m(o, u, lo, hi);
-      if (!(t_exit < length_m)) break;
-      dda.init(o, u, t_exit + 1e-6, v);
-      continue;
-    }
-    if (cur != nullptr && brick_has(*cur, dda.key)) {
+    // The voxel's column in the brick below and in this one as one 16-bit word:
+    // bit i is z index base_z - 8 + i, the voxel itself is bit in_brick + 8.
+    constexpr std::int32_t kEdge = 1 << kBrickShift;
+    const auto in_brick = static_cast<std::uint32_t>(dda.k[2] & (kEdge - 1));
+    const std::uint32_t column = (column_bits(*cur, dda.key()) << kEdge) | column_bits(*below_brick, dda.key());
+    if (((column >> (in_brick + kEdge)) & 1u) != 0) {
       // A voxel whose effective count is already 0 (carved or retired before)
       // stays so: carving it again would only renew a free_seq that is read as
       // "!= 0" alone, and costs a probe of the voxel table. Most carved voxels
       // are such repeats (every frame carves the same street).
-      if (brick_nibble(*cur, dda.key) != 0) grid_.carve(dda.key, seq);
+      if (brick_nibble(*cur, dda.key()) != 0) grid_.carve(dda.key(), seq);
     } else if (unobs) {
       // An empty voxel seen free: tell the nearest occupied voxel below (within
       // the column depth the march looks down, and this brick or the one below)
-      // that the space above it is observed (b). Depth d below is z index
-      // in_brick - d of this brick, then in_brick + 8 - d of the one below;
-      // the column bits give the highest occupied one at once.
-      constexpr std::int32_t kEdge = 1 << kBrickShift;
-      const std::int32_t in_brick = dda.key.z & (kEdge - 1);
-      const std::int32_t d_max = std::min(depth, in_brick + kEdge);
-      const std::int32_t base_z = dda.key.z - in_brick;
-      const std::uint32_t here =
-          cur == nullptr ? 0u : column_bits(*cur, dda.key) & bit_range(std::max(in_brick - d_max, std::int32_t{0}), in_brick - 1);
-      const std::uint32_t under = below_brick == nullptr || d_max <= in_brick
-                                      ? 0u
-                                      : column_bits(*below_brick, dda.key) & bit_range(in_brick + kEdge - d_max, kEdge - 1);
+      // that the space above it is observed (b): the highest set bit of the
+      // column under the voxel's look-down mask is that top.
+      const std::uint32_t tops = column & look_down_mask_[in_brick];
       // The column bits were read from the voxel's own brick: it is occupied.
       // A top this frame already marked is skipped (the mark would store the same seq).
-      if (here != 0 || under != 0) {
-        const VoxelKey top{dda.key.x, dda.key.y,
-                           here != 0 ? base_z + highest_bit(here) : base_z - kEdge + highest_bit(under)};
-        if (!marked_tops_.test_and_set(pack_voxel_key(top))) grid_.mark_above_free_occupied(top, seq);
+      if (tops != 0) {
+        const VoxelKey top{dda.k[0], dda.k[1],
+                           dda.k[2] - static_cast<std::int32_t>(in_brick) - kEdge + highest_bit(tops)};
+        const std::uint64_t w = pack_voxel_key(top);
+        if (!marked_tops_.test_and_set(w)) mark_queue_.push(&grid_, w, seq);
       }
     }
-    dda.next();
+    entered = dda.next_crosses_brick(kBrickShift);
   }
-  return visits;
+  return it;
 }
 
 void SlidingWindowMap::carve_frame(const LidarFrameInput& in, std::uint32_t seq, InsertReport* rep) {
@@ -517,6 +528,7 @@ void SlidingWindowMap::carve_frame(const LidarFrameInput& in, std::uint32_t seq,
     visits += carve_beam(t, r * (d / n), params_.carve_max_range_m, seq);
     ++beams;
   }
+  mark_queue_.drain(&grid_, seq);
   if (rep != nullptr) {
     rep->carved_beams += beams;
     rep->carve_voxel_visits += visits;

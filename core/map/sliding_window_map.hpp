@@ -20,6 +20,7 @@
 // band vanish and a steep ramp ahead survives as "obstacle" (documented in
 // docs/map.md).
 #pragma once
+#include <array>
 #include <cstdint>
 
 #include "core/common/span.hpp"
@@ -28,6 +29,7 @@
 #include "core/map/lidar_frame.hpp"
 #include "core/map/map_params.hpp"
 #include "core/map/frame_ring.hpp"
+#include "core/map/mark_queue.hpp"
 #include "core/map/recent_key_filter.hpp"
 #include "core/map/voxel_grid.hpp"
 
@@ -146,6 +148,11 @@ class SlidingWindowMap {
   /// Column tops the current carve_frame() call has marked observed (b): a repeated
   /// mark by the same frame changes nothing, so it skips the table probe.
   RecentKeyFilter<9> marked_tops_;
+  /// Their table writes, prefetched and written a few marks later (mark_queue.hpp).
+  MarkQueue<64> mark_queue_;
+  /// Per z index inside a brick: which bits of carve_beam's 16-bit column word
+  /// lie within unobserved_column_depth below the voxel (set by init()).
+  std::array<std::uint32_t, 1u << kBrickShift> look_down_mask_{};
   bool has_downsample_ = false;
   std::uint32_t next_seq_ = 1;
   MapStats stats_;

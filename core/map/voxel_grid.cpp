@@ -264,8 +264,8 @@ void VoxelGrid::mark_above_free(const VoxelKey& k, std::uint32_t seq) {
   if (voxel_occupied(k)) mark_above_free_occupied(k, seq);
 }
 
-void VoxelGrid::mark_above_free_occupied(const VoxelKey& k, std::uint32_t seq) {
-  const std::int64_t i = find_index(pack_voxel_key(k));
+void VoxelGrid::mark_above_free_word(std::uint64_t w, std::uint32_t seq) {
+  const std::int64_t i = find_index(w);
   if (i < 0) return;
   VoxelSlot& s = slots_[static_cast<std::size_t>(i)];
   if (seq > s.above_free_seq) s.above_free_seq = seq;

@@ -98,16 +98,16 @@ inline bool brick_has(const BrickSlot& b, const VoxelKey& k) {
 inline std::uint32_t column_bits(const BrickSlot& b, const VoxelKey& k) {
   return static_cast<std::uint32_t>((b.bits[k.y & 7] >> ((k.x & 7) * 8)) & 0xFFu);
 }
-/// Bits lo..hi (0 <= lo, hi <= 7) set; empty when lo > hi.
+/// Bits lo..hi (0 <= lo <= hi + 1, hi <= 30) set; empty when lo > hi.
 constexpr std::uint32_t bit_range(int lo, int hi) {
   return lo > hi ? 0u : ((2u << hi) - 1u) & ~((1u << lo) - 1u);
 }
-/// Index of the highest set bit of a non-zero x < 256.
+/// Index of the highest set bit of a non-zero x (x < 2^16 without the builtin).
 inline int highest_bit(std::uint32_t x) {
 #if defined(__GNUC__)
   return 31 - __builtin_clz(x);
 #else
-  int i = 7;
+  int i = 15;
   while ((x >> i) == 0) --i;
   return i;
 #endif
@@ -154,7 +154,9 @@ class VoxelGrid {
   /// The same for a voxel the caller knows is occupied (it read k's bit in k's
   /// brick): skips the brick probe of the occupancy test, one of the two random
   /// table accesses of a mark (the carving beams mark thousands per frame).
-  void mark_above_free_occupied(const VoxelKey& k, std::uint32_t seq);
+  void mark_above_free_occupied(const VoxelKey& k, std::uint32_t seq) { mark_above_free_word(pack_voxel_key(k), seq); }
+  /// mark_above_free_occupied() of the voxel whose pack_voxel_key() is w.
+  void mark_above_free_word(std::uint64_t w, std::uint32_t seq);
 
   const VoxelSlot* find(const VoxelKey& k) const;
   /// Hints the cache about the slot and brick an add/remove of k will touch
@@ -165,6 +167,17 @@ class VoxelGrid {
     __builtin_prefetch(&brick_slots_[brick_home(pack_voxel_key(brick_of(k)))]);
 #else
     (void)k;
+#endif
+  }
+  /// Hints the cache about the table slot(s) where a lookup of voxel word w starts
+  /// (a slot may straddle two cache lines).
+  void prefetch_slot(std::uint64_t w) const {
+#if defined(__GNUC__)
+    const VoxelSlot* s = &slots_[home(w)];
+    __builtin_prefetch(s);
+    __builtin_prefetch(reinterpret_cast<const char*>(s) + sizeof(VoxelSlot) - 1);
+#else
+    (void)w;
 #endif
   }
   /// Count as the queries see it: 0 when carved after its last hit (beyond-paper (a)).

@@ -2,13 +2,15 @@
 // of the carving beams, checked against geometry instead of against itself
 // (test_map_march_reference's DDA reference walks the same VoxelDda): every
 // step crosses exactly one voxel face, the nearest one ahead, and the ray's
-// point just past the reported crossing lies in the voxel the traversal entered.
+// point just past the reported crossing lies in the voxel the traversal entered;
+// a restart equals a fresh init bit for bit, and next_crosses_brick() tells brick changes.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
 #include "core/map/voxel_dda.hpp"
+#include "core/map/voxel_grid.hpp"
 
 namespace skyray {
 namespace {
@@ -28,13 +30,13 @@ TEST(VoxelDda, EachStepCrossesTheNearestFaceIntoTheVoxelTheRayEnters) {
     dda.init(o, u, 0.3, v);
     double t_prev = dda.t_m;
     for (int s = 0; s < 300; ++s) {
-      const VoxelKey before = dda.key;
+      const VoxelKey before = dda.key();
       const double nearest = std::fmin(dda.t_max[0], std::fmin(dda.t_max[1], dda.t_max[2]));
       dda.next();
       ASSERT_EQ(dda.t_m, nearest) << "ray " << ray << " step " << s;
       ASSERT_GE(dda.t_m, t_prev);
       t_prev = dda.t_m;
-      const int dx = dda.key.x - before.x, dy = dda.key.y - before.y, dz = dda.key.z - before.z;
+      const int dx = dda.k[0] - before.x, dy = dda.k[1] - before.y, dz = dda.k[2] - before.z;
       ASSERT_EQ(std::abs(dx) + std::abs(dy) + std::abs(dz), 1) << "ray " << ray << " step " << s;
       axis_changes[dx != 0 ? 0 : (dy != 0 ? 1 : 2)] += 1;
       if (u.z() == 0.0) {
@@ -45,9 +47,9 @@ TEST(VoxelDda, EachStepCrossesTheNearestFaceIntoTheVoxelTheRayEnters) {
       const double next_face = std::fmin(dda.t_max[0], std::fmin(dda.t_max[1], dda.t_max[2]));
       if (next_face - dda.t_m < 2e-6) continue;
       const Eigen::Vector3d p = o + (dda.t_m + 1e-6) * u;
-      ASSERT_EQ(voxel_index(p.x(), 1.0 / v), dda.key.x) << "ray " << ray << " step " << s;
-      ASSERT_EQ(voxel_index(p.y(), 1.0 / v), dda.key.y) << "ray " << ray << " step " << s;
-      ASSERT_EQ(voxel_index(p.z(), 1.0 / v), dda.key.z) << "ray " << ray << " step " << s;
+      ASSERT_EQ(voxel_index(p.x(), 1.0 / v), dda.k[0]) << "ray " << ray << " step " << s;
+      ASSERT_EQ(voxel_index(p.y(), 1.0 / v), dda.k[1]) << "ray " << ray << " step " << s;
+      ASSERT_EQ(voxel_index(p.z(), 1.0 / v), dda.k[2]) << "ray " << ray << " step " << s;
     }
   }
   // All three axes were stepped along many times (the test covers each branch of the choice).
@@ -62,12 +64,58 @@ TEST(VoxelDda, TiesGoToTheLowestAxis) {
   ASSERT_EQ(dda.t_max[0], dda.t_max[1]);
   ASSERT_EQ(dda.t_max[1], dda.t_max[2]);
   dda.next();
-  EXPECT_EQ(dda.key.x, 1);
-  EXPECT_EQ(dda.key.y, 0);
-  EXPECT_EQ(dda.key.z, 0);
+  EXPECT_EQ(dda.k[0], 1);
+  EXPECT_EQ(dda.k[1], 0);
+  EXPECT_EQ(dda.k[2], 0);
   dda.next();  // y and z still tie: y first
-  EXPECT_EQ(dda.key.y, 1);
-  EXPECT_EQ(dda.key.z, 0);
+  EXPECT_EQ(dda.k[1], 1);
+  EXPECT_EQ(dda.k[2], 0);
+}
+
+TEST(VoxelDda, RestartEqualsInitBitForBit) {
+  // The empty-brick skips restart a traversal further along the same ray; the
+  // restart keeps step and t_delta and must leave exactly what init() would.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> c(-60.0, 60.0), d(-1.0, 1.0), t(0.0, 90.0);
+  for (int ray = 0; ray < 20000; ++ray) {
+    const Eigen::Vector3d o(c(rng), c(rng), 0.1 * c(rng));
+    Eigen::Vector3d u(d(rng), d(rng), ray % 7 == 0 ? 0.0 : d(rng));  // some rays level: a zero component
+    if (u.norm() < 1e-3) continue;
+    u.normalize();
+    VoxelDda a, b;
+    a.init(o, u, 0.0, 0.5);
+    for (int s = 0; s < ray % 13; ++s) a.next();
+    const double t0 = t(rng);
+    a.restart(o, u, t0, 0.5);
+    b.init(o, u, t0, 0.5);
+    for (int ax = 0; ax < 3; ++ax) {
+      ASSERT_EQ(a.k[ax], b.k[ax]) << "ray " << ray;
+      ASSERT_EQ(a.t_max[ax], b.t_max[ax]) << "ray " << ray;
+      ASSERT_EQ(a.t_delta[ax], b.t_delta[ax]) << "ray " << ray;
+      ASSERT_EQ(a.step[ax], b.step[ax]) << "ray " << ray;
+    }
+    ASSERT_EQ(a.t_m, b.t_m);
+  }
+}
+
+TEST(VoxelDda, NextCrossesBrickExactlyWhenTheBrickOfTheKeyChanges) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> c(-30.0, 30.0), d(-1.0, 1.0);
+  int crossings = 0;
+  for (int ray = 0; ray < 500; ++ray) {
+    Eigen::Vector3d u(d(rng), d(rng), d(rng));
+    if (u.norm() < 1e-3) continue;
+    u.normalize();
+    VoxelDda dda;
+    dda.init(Eigen::Vector3d(c(rng), c(rng), c(rng)), u, 0.0, 0.5);  // crosses 0: negative indices too
+    for (int s = 0; s < 300; ++s) {
+      const VoxelKey before = brick_of(dda.key());
+      const bool crossed = dda.next_crosses_brick(kBrickShift);
+      ASSERT_EQ(crossed, !(brick_of(dda.key()) == before)) << "ray " << ray << " step " << s;
+      crossings += crossed ? 1 : 0;
+    }
+  }
+  EXPECT_GT(crossings, 10000);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "core/map/mark_queue.hpp"
 #include "core/map/voxel_grid.hpp"
 
 namespace skyray {
@@ -101,6 +102,37 @@ TEST(VoxelGridMarks, FusedAddMarksNewAndExistingVoxelsAndOnlyMovesForward) {
   g.grid.mark_above_free_occupied(VoxelKey{50, 50, 50}, 20);  // absent key: nothing created
   EXPECT_EQ(g.grid.find(VoxelKey{50, 50, 50}), nullptr);
   EXPECT_EQ(g.grid.stats().occupied_voxels, 1u);
+}
+
+// Carving queues its marks (core/map/mark_queue.hpp): after drain() the grid is
+// the one the marks would have made in place, whatever the order the queue
+// wrote them in; before it, the newest depth - 1 marks may still be pending.
+TEST(VoxelGridMarks, QueuedMarksEqualMarksInPlaceAfterDrain) {
+  GridUnderTest queued, direct;
+  std::mt19937 rng(23);
+  std::uniform_int_distribution<std::int32_t> coord(-12, 12);
+  const std::int32_t s_cm[3] = {0, 0, 0};
+  for (int i = 0; i < 600; ++i) {
+    const VoxelKey k{coord(rng), coord(rng), coord(rng) / 3};
+    ASSERT_EQ(queued.grid.add(k, 1, s_cm, 1), direct.grid.add(k, 1, s_cm, 1));
+  }
+  MarkQueue<4> q;
+  EXPECT_TRUE(q.empty());
+  int written_late = 0;
+  for (std::uint32_t seq = 2; seq < 40; ++seq) {  // one carve_frame() per seq
+    for (int m = 0; m < 25; ++m) {
+      const VoxelKey k{coord(rng), coord(rng), coord(rng) / 3};
+      if (!direct.grid.voxel_occupied(k)) continue;  // carving marks occupied voxels only
+      direct.grid.mark_above_free_occupied(k, seq);
+      q.push(&queued.grid, pack_voxel_key(k), seq);
+      if (queued.grid.find(k)->above_free_seq != seq) ++written_late;
+    }
+    q.drain(&queued.grid, seq);
+    EXPECT_TRUE(q.empty());
+    expect_same_slots(queued.grid, direct.grid, static_cast<int>(seq));
+    if (HasFatalFailure()) return;
+  }
+  EXPECT_GT(written_late, 100);  // the queue really deferred writes (not a pass-through)
 }
 
 }  // namespace
