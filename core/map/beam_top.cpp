@@ -20,13 +20,19 @@ double max_beam_tan(const LidarFrameInput& in) {
   // kept exact) needs the max of z / rh over all beams.
   double best_z2 = -1.0, best_rh2 = 1.0;  // max z^2 / rh^2 over beams with z > 0 (as a fraction)
   const auto rising = [&](const LidarPoint& lp) {
-    double rh2 = 0.0;
-    if (!(lp.z_m > 0.0f) || !horizontal_sq(lp, &rh2)) return;
+    if (!(lp.z_m > 0.0f)) return;
+    // The comparison first: after the first few beams almost every one fails
+    // it, and the validity tests are needed only for a beam that would win. A
+    // beam they reject fails the comparison anyway or is dropped after it: NaN
+    // compares false, an infinite rh2 loses to any best, an infinite z wins and
+    // is then refused.
+    const double rh2 = double{lp.x_m} * lp.x_m + double{lp.y_m} * lp.y_m;
     const double z2 = double{lp.z_m} * lp.z_m;
-    if (z2 * best_rh2 > best_z2 * rh2) {
-      best_z2 = z2;
-      best_rh2 = rh2;
-    }
+    if (!(z2 * best_rh2 > best_z2 * rh2)) return;
+    double rh2_valid = 0.0;
+    if (!horizontal_sq(lp, &rh2_valid)) return;
+    best_z2 = z2;
+    best_rh2 = rh2;
   };
   for (const LidarPoint& lp : in.points) rising(lp);
   for (const LidarPoint& lp : in.no_return_dirs) rising(lp);
