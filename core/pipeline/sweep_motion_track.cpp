@@ -1,24 +1,6 @@
 #include "core/pipeline/sweep_motion_track.hpp"
 
-#include <cmath>
-#include <limits>
-
 namespace skyray {
-
-double sweep_span_s(Span<const float> point_time_s, double limit_s) {
-  // |dt| <= limit_s holds for a float dt exactly when |dt| <= limit_f, the
-  // largest float not above the limit: the scan compares floats (a conversion
-  // to double per return was most of its time, 4 % of an insert's instructions).
-  float limit_f = !(limit_s >= static_cast<double>(std::numeric_limits<float>::max()))
-                      ? static_cast<float>(limit_s)  // NaN stays NaN: nothing passes, as in double
-                      : std::numeric_limits<float>::infinity();
-  if (static_cast<double>(limit_f) > limit_s) limit_f = std::nextafter(limit_f, -std::numeric_limits<float>::infinity());
-  float span = 0.0f;
-  for (const float dt : point_time_s)
-    if (std::fabs(dt) <= limit_f && dt > span) span = dt;
-  return span;
-}
-
 
 bool sweep_motion_from_track(Span<const TimedPose> track, const InterpolatedPose& start, double t_s, double span_s,
                              std::size_t hint, SweepMotion* m) {

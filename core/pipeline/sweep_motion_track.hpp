@@ -16,11 +16,6 @@ namespace skyray {
 /// neither lies inside the track or the motion is not plausible for a road
 /// vehicle (a pose glitch: the sweep then stays rigid). hint: as for
 /// interpolate_pose, by value (the caller's own hint is left alone).
-/// A sweep's span: its latest firing time with |dt| <= limit_s (0 when none is
-/// positive), as sweep_motion_from_track() takes it. Exactly the scan in double,
-/// done in float as the times are stored.
-double sweep_span_s(Span<const float> point_time_s, double limit_s);
-
 bool sweep_motion_from_track(Span<const TimedPose> track, const InterpolatedPose& start, double t_s, double span_s,
                              std::size_t hint, SweepMotion* m);
 

@@ -3,11 +3,8 @@
 // before it) and the map stores the returns where the world has them.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
-#include <limits>
 #include <memory>
-#include <random>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -166,39 +163,6 @@ TEST_F(SweepMotionFromTrack, NoNeighbouringPoseOrAGlitchGivesNoMotion) {
   const Span<const TimedPose> tr(track.data(), track.size());
   SweepMotion m;
   EXPECT_FALSE(sweep_motion_from_track(tr, interpolate_pose(tr, kT0), kT0, 0.1, 0, &m));
-}
-
-// The sweep's span is scanned in float (sweep_span_s); it must equal the plain
-// scan in double for any limit, also for times one float step either side of it.
-TEST(SweepSpan, FloatScanEqualsTheScanInDouble) {
-  const auto reference = [](const std::vector<float>& t, double limit) {
-    double span = 0.0;
-    for (const float dt : t)
-      if (std::fabs(dt) <= limit && dt > span) span = dt;
-    return span;
-  };
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> lim(1e-4, 1.0), u(-1.2, 1.2);
-  const float inf = std::numeric_limits<float>::infinity();
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  int limited = 0;
-  for (int trial = 0; trial < 3000; ++trial) {
-    const double limit = trial % 3 == 0 ? 0.25 : lim(rng);  // 0.25: the default, not a float between steps
-    const float lf = static_cast<float>(limit);
-    std::vector<float> t;
-    for (int i = 0; i < 40; ++i) t.push_back(static_cast<float>(u(rng) * limit));
-    // The floats around the limit, and values the scan must never take.
-    for (const float x : {lf, std::nextafter(lf, inf), std::nextafter(lf, -inf), -lf, nan, inf, -inf}) t.push_back(x);
-    std::shuffle(t.begin(), t.end(), rng);
-    const double want = reference(t, limit);
-    ASSERT_EQ(sweep_span_s(Span<const float>(t.data(), t.size()), limit), want) << "limit " << limit;
-    limited += want > 0.9 * limit ? 1 : 0;
-  }
-  EXPECT_GT(limited, 2000);  // the edge values really decided most trials
-  const std::vector<float> t = {0.05f, 0.1f};
-  EXPECT_EQ(sweep_span_s(Span<const float>(t.data(), t.size()), std::nan("")), 0.0);
-  EXPECT_EQ(sweep_span_s(Span<const float>(t.data(), t.size()), 1e300), static_cast<double>(0.1f));
-  EXPECT_EQ(sweep_span_s(Span<const float>(), 0.25), 0.0);
 }
 
 }  // namespace
