@@ -28,7 +28,10 @@ bool usable_rotation(const Eigen::Quaterniond& q, double tol, Eigen::Matrix3d* r
 }
 
 /// How far ahead the grid update loops prefetch table slots: each distinct
-/// voxel of a frame is a random access into a table of several MB.
+/// voxel of a frame is a random access into a table of several MB. 32 (with a
+/// 64-deep MarkQueue) against 8 (and 8): pipeline whole epoch, 8 pinned rounds
+/// each on session 21's VM, min 23.8 vs 24.9 ms, median 26.7 vs 26.9 ms (the
+/// commit before both: 25.6 / 27.7 ms).
 constexpr std::uint32_t kPrefetchAhead = 32;
 /// An absent brick for carve_beam: no voxel occupied, so its column bits are 0.
 constexpr BrickSlot kNoBrick{};
