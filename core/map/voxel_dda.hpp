@@ -23,19 +23,13 @@ struct VoxelDda {
 
   /// Starts at distance t0_m along origin + t * dir (dir unit, finite).
   void init(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t0_m, double voxel_m) {
-    const double inv = 1.0 / voxel_m;
-    const Eigen::Vector3d p = origin + t0_m * dir;
-    t_m = t0_m;
     for (int a = 0; a < 3; ++a) {
-      k[a] = voxel_index(p[a], inv);
       const double d = dir[a];
       if (d > 0.0) {
         step[a] = 1;
-        t_max[a] = t0_m + ((k[a] + 1) * voxel_m - p[a]) / d;
         t_delta[a] = voxel_m / d;
       } else if (d < 0.0) {
         step[a] = -1;
-        t_max[a] = t0_m + (k[a] * voxel_m - p[a]) / d;
         t_delta[a] = -voxel_m / d;
       } else {
         step[a] = 0;
@@ -43,12 +37,13 @@ struct VoxelDda {
         t_delta[a] = std::numeric_limits<double>::infinity();
       }
     }
+    restart(origin, dir, t0_m, voxel_m);
   }
 
   /// init() at another distance along the same ray (same dir and voxel_m, after
-  /// an init()): step and t_delta depend on those alone and are kept, the rest is
-  /// computed exactly as init() does (an empty-brick skip restarts thousands of
-  /// times per frame of carving; three divisions fewer each).
+  /// an init()): step and t_delta depend on those alone and are kept; the voxel
+  /// and the next boundaries are computed as init() computes them (an empty-brick
+  /// skip restarts thousands of times per frame of carving; three divisions fewer each).
   void restart(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t0_m, double voxel_m) {
     const double inv = 1.0 / voxel_m;
     const Eigen::Vector3d p = origin + t0_m * dir;
