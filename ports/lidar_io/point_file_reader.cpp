@@ -12,8 +12,23 @@ namespace skyray::ports {
 namespace {
 
 bool slurp(const std::string& path, std::string* bytes, ParseError* err) {
-  std::ifstream f(path, std::ios::binary);
+  std::ifstream f(path, std::ios::binary);  // not ios::ate: opening a pipe with it fails
   if (!f) return fail(err, path, 0, "", "cannot open");
+  // A regular file: one read into a buffer of its size. Through a stringstream
+  // (still the way for a pipe, whose size is unknown: the seek fails) the bytes
+  // were copied three times, 9 % of a `skyray run` replay's instructions.
+  f.seekg(0, std::ios::end);
+  const std::streamoff size = f ? static_cast<std::streamoff>(f.tellg()) : std::streamoff{-1};
+  // Far above any sensor's frame (an HDL-32E sweep is ~1.5 MB): refused, not allocated.
+  constexpr std::streamoff kMaxBytes = std::streamoff{1} << 30;
+  if (size > kMaxBytes) return fail(err, path, 0, "", "larger than 1 GiB: not a LiDAR frame");
+  if (size >= 0) {
+    bytes->resize(static_cast<std::size_t>(size));
+    f.seekg(0, std::ios::beg);
+    if (size > 0 && !f.read(&(*bytes)[0], size)) return fail(err, path, 0, "", "read failed (file changed while read?)");
+    return true;
+  }
+  f.clear();
   std::ostringstream ss;
   ss << f.rdbuf();
   *bytes = ss.str();
@@ -21,10 +36,14 @@ bool slurp(const std::string& path, std::string* bytes, ParseError* err) {
 }
 
 float load_f32_le(const char* p) {
+  float v = 0.0f;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+  std::memcpy(&v, p, sizeof v);  // the host's own order: one load
+#else
   std::uint32_t u = 0;
   for (int k = 3; k >= 0; --k) u = (u << 8) | static_cast<std::uint8_t>(p[k]);
-  float v = 0.0f;
   std::memcpy(&v, &u, sizeof v);
+#endif
   return v;
 }
 
@@ -118,6 +137,7 @@ bool parse_pcd(const std::string& bytes, const std::string& name, std::vector<Li
   // Never trust POINTS for memory: at most one point per remaining byte.
   const std::size_t left = bytes.size() > pos ? bytes.size() - pos : 0;
   out->reserve(std::min(static_cast<std::size_t>(points), left));
+  if (times != nullptr && time_offset >= 0) times->reserve(out->capacity());
   if (data == "binary") {
     // Overflow-safe form of points * stride <= left.
     if (stride <= 0 || static_cast<std::size_t>(points) > left / static_cast<std::size_t>(stride))

@@ -11,6 +11,8 @@
 #include <cstring>
 #include <fstream>
 #include <string>
+#include <sys/stat.h>
+#include <thread>
 #include <unistd.h>
 
 #include "ports/lidar_io/pipeline_config.hpp"
@@ -74,6 +76,59 @@ TEST(PcdReader, BinaryWithRingAndTime) {
   // Truncated payload: refused, never read past the buffer.
   ASSERT_FALSE(parse_pcd(b.substr(0, b.size() - 3), "c.pcd", &pts, &err));
   EXPECT_EQ(err.field, "DATA");
+}
+
+// read_pcd reads a regular file in one go by its size; a pipe, whose size is
+// unknown, through the stream; a file far larger than any frame is refused
+// without allocating it. The same points from the file and from the pipe.
+TEST(PcdReader, FileAndPipeGiveTheSamePointsAndAHugeFileIsRefused) {
+  std::string b = "VERSION 0.7\nFIELDS x y z time\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\n"
+                  "WIDTH 3000\nHEIGHT 1\nPOINTS 3000\nDATA binary\n";
+  for (int i = 0; i < 3000; ++i) {
+    put_f32(&b, 0.5f * static_cast<float>(i));
+    put_f32(&b, -1.0f * static_cast<float>(i % 7));
+    put_f32(&b, 0.25f);
+    put_f32(&b, 1e-5f * static_cast<float>(i));
+  }
+  const std::string file = write_file("pcd_file.pcd", b);
+  std::vector<LidarPoint> from_file, from_pipe;
+  std::vector<float> t_file, t_pipe;
+  ParseError err;
+  ASSERT_TRUE(read_pcd(file, &from_file, &err, &t_file)) << err.to_string();
+  ASSERT_EQ(from_file.size(), 3000u);
+  ASSERT_EQ(t_file.size(), 3000u);
+  EXPECT_FLOAT_EQ(from_file[2999].x_m, 1499.5f);
+  EXPECT_FLOAT_EQ(t_file[2999], 1e-5f * 2999.0f);
+
+  const std::string fifo = temp_path("pcd_fifo.pcd");
+  std::remove(fifo.c_str());
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  std::thread writer([&] {
+    std::ofstream w(fifo, std::ios::binary);  // blocks until the reader opens it
+    w << b;
+  });
+  const bool ok = read_pcd(fifo, &from_pipe, &err, &t_pipe);
+  writer.join();
+  std::remove(fifo.c_str());
+  ASSERT_TRUE(ok) << err.to_string();
+  ASSERT_EQ(from_pipe.size(), from_file.size());
+  for (std::size_t i = 0; i < from_file.size(); ++i) {
+    ASSERT_EQ(from_pipe[i].x_m, from_file[i].x_m);
+    ASSERT_EQ(from_pipe[i].y_m, from_file[i].y_m);
+    ASSERT_EQ(from_pipe[i].z_m, from_file[i].z_m);
+    ASSERT_EQ(t_pipe[i], t_file[i]);
+  }
+
+  // 1 GiB + 1 byte, sparse (no disk used): a clear error, nothing allocated.
+  const std::string huge = temp_path("huge.pcd");
+  {
+    std::ofstream h(huge, std::ios::binary);
+  }
+  ASSERT_EQ(truncate(huge.c_str(), (off_t{1} << 30) + 1), 0);
+  EXPECT_FALSE(read_pcd(huge, &from_pipe, &err));
+  EXPECT_NE(err.message.find("1 GiB"), std::string::npos) << err.message;
+  std::remove(huge.c_str());
+  std::remove(file.c_str());
 }
 
 TEST(PcdReader, CompressedIsRefusedWithAMessage) {
