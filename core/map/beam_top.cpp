@@ -5,12 +5,12 @@
 namespace skyray {
 namespace {
 
-/// Squared horizontal length of beam lp into *rh2; false for a beam that does
-/// not count (1 mm or less horizontally, or not finite).
-bool horizontal_sq(const LidarPoint& lp, double* rh2) {
-  *rh2 = double{lp.x_m} * lp.x_m + double{lp.y_m} * lp.y_m;
-  return *rh2 > 1e-6 && std::isfinite(*rh2) && std::isfinite(lp.z_m);
-}
+/// Squared horizontal length of beam lp.
+double horizontal_sq(const LidarPoint& lp) { return double{lp.x_m} * lp.x_m + double{lp.y_m} * lp.y_m; }
+
+/// Whether beam lp, of squared horizontal length rh2, counts: more than 1 mm
+/// horizontally and finite.
+bool beam_counts(const LidarPoint& lp, double rh2) { return rh2 > 1e-6 && std::isfinite(rh2) && std::isfinite(lp.z_m); }
 
 }  // namespace
 
@@ -26,11 +26,9 @@ double max_beam_tan(const LidarFrameInput& in) {
     // beam they reject fails the comparison anyway or is dropped after it: NaN
     // compares false, an infinite rh2 loses to any best, an infinite z wins and
     // is then refused.
-    const double rh2 = double{lp.x_m} * lp.x_m + double{lp.y_m} * lp.y_m;
+    const double rh2 = horizontal_sq(lp);
     const double z2 = double{lp.z_m} * lp.z_m;
-    if (!(z2 * best_rh2 > best_z2 * rh2)) return;
-    double rh2_valid = 0.0;
-    if (!horizontal_sq(lp, &rh2_valid)) return;
+    if (!(z2 * best_rh2 > best_z2 * rh2) || !beam_counts(lp, rh2)) return;
     best_z2 = z2;
     best_rh2 = rh2;
   };
@@ -39,8 +37,8 @@ double max_beam_tan(const LidarFrameInput& in) {
   if (best_z2 >= 0.0) return std::sqrt(best_z2 / best_rh2);
   double best_neg = -1e300;  // max z / rh when no beam rises
   const auto level = [&](const LidarPoint& lp) {
-    double rh2 = 0.0;
-    if (!horizontal_sq(lp, &rh2)) return;
+    const double rh2 = horizontal_sq(lp);
+    if (!beam_counts(lp, rh2)) return;
     const double t = lp.z_m / std::sqrt(rh2);
     if (t > best_neg) best_neg = t;
   };

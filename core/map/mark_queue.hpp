@@ -1,5 +1,5 @@
 // MarkQueue: a short FIFO in front of the voxel table for the "observed above"
-// marks that carving writes (beyond-paper (b), VoxelGrid::mark_above_free_occupied).
+// marks that carving writes (beyond-paper (b), VoxelGrid::mark_above_free_word).
 //
 // Why: each mark is a probe into a table of tens of MB at a scattered slot, and
 // the carving beams write about 10^4 of them per frame. Called in place, every

@@ -473,8 +473,9 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
       // that the space above it is observed (b): the highest set bit of the
       // column under the voxel's look-down mask is that top.
       const std::uint32_t tops = column & look_down_mask_[in_brick];
-      // The column bits were read from the voxel's own brick: it is occupied.
-      // A top this frame already marked is skipped (the mark would store the same seq).
+      // Its bit was read from its own brick (this one or the one below): the top
+      // is an occupied voxel. A top this frame already marked is skipped (the
+      // mark would store the same seq).
       if (tops != 0) {
         const VoxelKey top{dda.k[0], dda.k[1],
                            dda.k[2] - static_cast<std::int32_t>(in_brick) - kEdge + highest_bit(tops)};
