@@ -24,6 +24,8 @@ RayVerdict classify_blocked(const RayMarcher& marcher, const SlidingWindowMap& m
     v.has_delay = true;
     v.delay_m = r.best.delay_m;
     v.extended_wall = r.best.extended_wall;
+    // r_map_enu turns ENU vectors into the map frame and is a rotation: its transpose goes back.
+    v.reflector_offset_enu_m = r_map_enu.transpose() * (r.best.point_m - antenna_map_m);
   }
   return v;
 }

@@ -19,6 +19,9 @@ struct RayVerdict {
   double delay_m = 0.0;        ///< estimated NLOS delay, when has_delay
   double block_distance_m = 0.0;
   bool extended_wall = false;  ///< the reflector lies on a wall extended into unobserved space (map (d))
+  /// The reflection point minus the antenna, in ENU [m] (when has_delay): where
+  /// the map says the signal bounced, for the report's top view.
+  Eigen::Vector3d reflector_offset_enu_m = Eigen::Vector3d::Zero();
 };
 
 /// Full decision from the map (march, then reflector search when blocked).

@@ -131,6 +131,11 @@ void NlosPipeline::classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx
   out->faults.track_gap = have_ray_frame && (att.nearest_sample_s > params_.max_extrapolation_s ||
                                              odo.nearest_sample_s > params_.max_extrapolation_s);
   const bool can_march = have_ray_frame && !out->faults.map_stale && !out->faults.track_gap;
+  out->ray_frame_valid = can_march;
+  if (can_march) {
+    out->antenna_map_m = frame.value().antenna_map_m;
+    out->r_map_enu = frame.value().r_map_enu;
+  }
 
   const Geodetic origin = ecef_to_geodetic(approx_ecef_m);
   const RayMarcher marcher(map_);
@@ -169,6 +174,7 @@ void NlosPipeline::classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx
     v.has_delay = r.has_delay;
     v.delay_m = r.delay_m;
     v.extended_wall = r.extended_wall;
+    v.reflector_offset_enu_m = r.reflector_offset_enu_m;
     if (is_nlos(v.cls)) ++out->n_nlos;
     if (v.cls == SatClass::kNlosCorrected) ++out->n_corrected;
   }
@@ -219,6 +225,7 @@ Status NlosPipeline::process_epoch(const ObsEpoch& epoch, const NavView& nav, Sp
   out->status = Status::kOk;
   out->n_nlos = out->n_corrected = out->n_corrections_rejected = out->n_residual_cleared = 0;
   out->n_usable = 0;
+  out->ray_frame_valid = false;
   out->faults = EpochFaults();
   out->map_age_s = -1.0;
   out->attitude_nearest_s = out->pose_nearest_s = 0.0;

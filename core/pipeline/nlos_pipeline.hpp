@@ -55,6 +55,8 @@ struct SatVerdict {
   /// (PipelineParams::nlos_clear_residual_m): cls became kLos.
   bool residual_cleared = false;
   bool extended_wall = false;  ///< the correction's reflector lies on a wall extended into unobserved space (map (d))
+  /// Reflection point minus the antenna in ENU [m], when has_delay (RayVerdict).
+  Eigen::Vector3d reflector_offset_enu_m = Eigen::Vector3d::Zero();
   double weight[kNumMethods] = {0, 0, 0, 0};  ///< weight used by each method (0 = not used)
 };
 
@@ -76,6 +78,12 @@ struct EpochOutput {
   double pose_nearest_s = 0.0;        ///< the same for the odometry track
   double map_age_s = -1.0;            ///< epoch time minus the newest inserted frame's time; < 0: no frame yet
   int n_usable = 0;                   ///< satellites with ephemeris above the mask
+  /// The ray frame the satellites were marched in, when ray_frame_valid: the
+  /// antenna in the map frame and the ENU-to-map rotation (a caller maps the
+  /// window into ENU with them, e.g. the report's top view).
+  bool ray_frame_valid = false;
+  Eigen::Vector3d antenna_map_m = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d r_map_enu = Eigen::Matrix3d::Identity();
   EpochFaults faults;
   int n = 0;
   SatVerdict sats[kMaxObsPerEpoch];

@@ -32,21 +32,6 @@ void score_verdict(bool true_nlos, bool est_nlos, ElevationBinScore* bin) {
 
 const char* kMethods[] = {"wls", "wls-ne", "r-wls", "cr-wls"};
 
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : line) {
-    if (c == ',') {
-      out.push_back(cur);
-      cur.clear();
-    } else if (c != '\r') {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
-
 bool file_exists(const std::string& p) {
   struct stat st;
   return stat(p.c_str(), &st) == 0;
@@ -363,7 +348,8 @@ bool write_report(const EvalResult& r, const std::string& dir, std::string* err)
                 "pairs %lld; median error (est - true) %.2f m; mean error %.2f m; median |error| %.2f m.\n",
                 r.matched_sats, r.delay_pairs, r.delay_err_median_m, r.delay_err_mean_m, r.delay_abs_err_median_m);
   md += b;
-  md += "\nFigures: error_2d.svg (2D error over time), error_cdf.svg (CDF), delay.svg (estimated vs true delay).\n";
+  md += "\nFigures: error_2d.svg (2D error over time), error_cdf.svg (CDF), delay.svg (estimated vs true delay), "
+        "skyplot.svg (chosen epochs by class), topview.svg (the map, the trajectory and the reflectors found).\n";
   std::snprintf(b, sizeof b,
                 "  ],\n  \"matched_sats\": %lld,\n  \"delay\": {\"pairs\": %lld, \"median_error_m\": %.4f, \"mean_error_m\": %.4f, "
                 "\"median_abs_error_m\": %.4f}\n}\n",

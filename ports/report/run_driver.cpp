@@ -18,6 +18,7 @@
 #include "ports/lidar_io/sensor_track_readers.hpp"
 #include "ports/report/run_faults.hpp"
 #include "ports/report/run_inputs.hpp"
+#include "ports/report/map_outputs.hpp"
 #include "ports/report/run_outputs.hpp"
 
 namespace skyray::ports {
@@ -179,8 +180,11 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
   }
   SatsCsvWriter sats;
   EpochsCsvWriter epochs_csv;
-  if (!sats.open(opt.out_dir + "/sats.csv") || !epochs_csv.open(opt.out_dir + "/epochs.csv")) {
-    *err = opt.out_dir + "/sats.csv, epochs.csv: cannot write";
+  ReflectorsCsvWriter reflectors;
+  MapTopWriter map_top;
+  if (!sats.open(opt.out_dir + "/sats.csv") || !epochs_csv.open(opt.out_dir + "/epochs.csv") ||
+      !reflectors.open(opt.out_dir + "/reflectors.csv") || !map_top.open(opt.out_dir + "/map_top.csv")) {
+    *err = opt.out_dir + "/sats.csv, epochs.csv, reflectors.csv, map_top.csv: cannot write";
     return false;
   }
   FaultCounts faults;
@@ -257,6 +261,8 @@ bool run_dataset(const RunOptions& opt, RunSummary* summary, std::string* err) {
       if (c == SatClass::kLosDefault) ++summary->los_default;
     }
     sats.write(t, *out, Method::kCrWls);
+    reflectors.write(t, *out);
+    map_top.maybe_write(t, *out, pipeline->map());
     for (int m = 0; m < kNumMethods; ++m) {
       if (!opt.methods[m]) continue;
       const SppSolution& sol = out->sol[m];

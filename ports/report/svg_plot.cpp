@@ -4,27 +4,15 @@
 #include <cmath>
 #include <cstdio>
 
+#include "ports/report/svg_text.hpp"
+
 namespace skyray::ports {
 namespace {
 
+using svg::esc;
+using svg::num;
+
 const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b"};
-
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else o += c;
-  }
-  return o;
-}
-
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f", v);
-  return b;
-}
 
 std::string tick(double v) {
   char b[32];
@@ -63,9 +51,7 @@ std::string svg_line_plot(const PlotSpec& spec, const std::vector<PlotSeries>& s
   const double w = spec.width_px, h = spec.height_px, pw = w - ml - mr, ph = h - mt - mb;
   auto px = [&](double x) { return ml + (x - x0) / (x1 - x0) * pw; };
   auto py = [&](double y) { return mt + ph - (y - y0) / (y1 - y0) * ph; };
-  std::string o = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(spec.width_px) +
-                  "\" height=\"" + std::to_string(spec.height_px) + "\" font-family=\"sans-serif\" font-size=\"12\">\n";
-  o += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  std::string o = svg::open_document(spec.width_px, spec.height_px);
   o += "<text x=\"" + num(w / 2) + "\" y=\"18\" text-anchor=\"middle\" font-size=\"14\">" + esc(spec.title) + "</text>\n";
   o += "<rect x=\"" + num(ml) + "\" y=\"" + num(mt) + "\" width=\"" + num(pw) + "\" height=\"" + num(ph) +
        "\" fill=\"none\" stroke=\"black\"/>\n";

@@ -14,6 +14,7 @@
 //     map -> LOS_DEFAULT.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -52,7 +53,11 @@ struct Street {
   std::unique_ptr<Storage> storage = std::make_unique<Storage>();
   SlidingWindowMap map;
   PipelineParams params;
-  explicit Street(const PipelineParams& p, bool low_only = false) : params(p) {
+  /// r_map_enu: the map frame's orientation; the walls are built in ENU and
+  /// rotated into it, so every verdict must come out as for the identity.
+  explicit Street(const PipelineParams& p, bool low_only = false,
+                  const Eigen::Matrix3d& r_map_enu = Eigen::Matrix3d::Identity())
+      : params(p), r_map_enu_(r_map_enu) {
     EXPECT_EQ(map.init(p.map, storage->view()), Status::kOk);
     std::vector<LidarPoint> pts;
     if (low_only) {
@@ -60,6 +65,10 @@ struct Street {
     } else {
       add_wall(&pts, 10.0, -40.0, 40.0, -1.5, 5.0);
       add_wall(&pts, -10.0, -40.0, 40.0, -1.5, 30.0);
+    }
+    for (LidarPoint& q : pts) {
+      const Eigen::Vector3d m = r_map_enu * Eigen::Vector3d(q.x_m, q.y_m, q.z_m);
+      q = {static_cast<float>(m.x()), static_cast<float>(m.y()), static_cast<float>(m.z())};
     }
     LidarFrameInput in;
     in.points = Span<const LidarPoint>(pts.data(), pts.size());
@@ -69,9 +78,9 @@ struct Street {
   }
   RayVerdict classify(double az_deg, double el_deg) const {
     const RayMarcher marcher(map);
-    return classify_ray(marcher, map, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), rad(az_deg), rad(el_deg),
-                        params);
+    return classify_ray(marcher, map, Eigen::Vector3d::Zero(), r_map_enu_, rad(az_deg), rad(el_deg), params);
   }
+  Eigen::Matrix3d r_map_enu_;
 };
 
 TEST(NlosClassifier, BlockedRayWithMirrorWallIsCorrectedByTheSpecularDelay) {
@@ -90,6 +99,26 @@ TEST(NlosClassifier, BlockedRayWithMirrorWallIsCorrectedByTheSpecularDelay) {
   EXPECT_NEAR(v.delay_m, 2.0 * 10.0 * std::cos(rad(20.0)), 0.6);  // 18.79 m
   // The block is where the ray meets the east wall: 10 / cos 20 = 10.64 m along it.
   EXPECT_NEAR(v.block_distance_m, 10.64, 1.0);
+  // The reflection point, relative to the antenna in ENU: on the west wall at
+  // the specular height 10 tan 20 = 3.64 m, straight west (within a voxel + 0.2 m).
+  EXPECT_NEAR(v.reflector_offset_enu_m.x(), -10.0, 0.7);
+  EXPECT_NEAR(v.reflector_offset_enu_m.y(), 0.0, 0.7);
+  EXPECT_NEAR(v.reflector_offset_enu_m.z(), 10.0 * std::tan(rad(20.0)), 0.7);
+}
+
+TEST(NlosClassifier, ReflectorOffsetIsInEnuWhateverTheMapFrame) {
+  // The same street in a map frame turned 90 deg about up (ENU east is map +y,
+  // ENU north map -x): class, delay and the ENU offset of the reflector must be
+  // those of the identity frame (a missing transpose would put it north or south).
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.5 * kPi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const RayVerdict a = Street(PipelineParams::skyray_mode()).classify(90.0, 20.0);
+  const RayVerdict b = Street(PipelineParams::skyray_mode(), false, r).classify(90.0, 20.0);
+  ASSERT_EQ(a.cls, SatClass::kNlosCorrected);
+  ASSERT_EQ(b.cls, SatClass::kNlosCorrected);
+  EXPECT_NEAR(b.delay_m, a.delay_m, 0.6);
+  EXPECT_NEAR(b.reflector_offset_enu_m.x(), -10.0, 0.7);
+  EXPECT_NEAR(b.reflector_offset_enu_m.y(), 0.0, 0.7);
+  EXPECT_NEAR(b.reflector_offset_enu_m.z(), 10.0 * std::tan(rad(20.0)), 0.7);
 }
 
 TEST(NlosClassifier, PaperModeUsesEquationSixLiterally) {
