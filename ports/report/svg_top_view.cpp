@@ -90,6 +90,11 @@ std::string svg_top_view(const TopViewSpec& spec, const std::vector<TopViewCell>
     if (it == top.end()) top.emplace(k, c.top_m);
     else it->second = std::max(it->second, c.top_m);
   }
+  // One path per shade (a rectangle as "M x y h w v h h -w z": a third of the
+  // bytes of <rect> elements; the deep drive's view was 860 kB with those).
+  constexpr int kNumShades = static_cast<int>(sizeof kShades / sizeof kShades[0]);
+  std::string paths[kNumShades];
+  const std::string cell_h = num(c_m * scale);
   for (auto it = top.begin(); it != top.end();) {
     const long long row = it->first.first, col0 = it->first.second;
     const int shade = shade_of(it->second);
@@ -101,11 +106,13 @@ std::string svg_top_view(const TopViewSpec& spec, const std::vector<TopViewCell>
       ++next;
     }
     const auto d = [](long long i) { return static_cast<double>(i); };
-    o += "<rect x=\"" + num(px(box.e0 + d(col0) * c_m)) + "\" y=\"" + num(py(box.n1 - d(row) * c_m)) + "\" width=\"" +
-         num(d(col1 - col0 + 1) * c_m * scale) + "\" height=\"" + num(c_m * scale) + "\" fill=\"" + kShades[shade].fill +
-         "\"/>\n";
+    const std::string w = num(d(col1 - col0 + 1) * c_m * scale);
+    paths[shade] += "M" + num(px(box.e0 + d(col0) * c_m)) + " " + num(py(box.n1 - d(row) * c_m)) + "h" + w + "v" +
+                    cell_h + "h-" + w + "z";
     it = next;
   }
+  for (int k = 0; k < kNumShades; ++k)
+    if (!paths[k].empty()) o += std::string("<path class=\"cells\" fill=\"") + kShades[k].fill + "\" d=\"" + paths[k] + "\"/>\n";
   // Reflectors: a faint line from the antenna, a dot on the reflector.
   for (const TopViewReflector& r : reflectors) {
     if (!std::isfinite(r.east_m) || !std::isfinite(r.north_m) || !std::isfinite(r.ant_east_m) ||

@@ -94,8 +94,16 @@ TEST(SvgTopView, EqualScaleNorthUpAndMergedCells) {
   EXPECT_LT(north_px, ant_y);
   EXPECT_GT(east_px, ant_x);
   EXPECT_NEAR(ant_y - north_px, east_px - ant_x, 0.2);
-  EXPECT_EQ(count(svg, "fill=\"#e4e4e4\""), 2);  // the merged run, and its legend swatch
-  EXPECT_EQ(count(svg, "fill=\"#555555\""), 2);
+  // One path per shade: the lowest holds one merged rectangle, the highest one.
+  EXPECT_EQ(count(svg, "<path class=\"cells\""), 2);
+  const std::smatch low = [&] {
+    std::smatch m;
+    std::regex_search(svg, m, std::regex("fill=\"#e4e4e4\" d=\"([^\"]*)\""));
+    return m;
+  }();
+  ASSERT_EQ(low.size(), 2u);
+  EXPECT_EQ(count(low[1].str(), "M"), 1);
+  EXPECT_NE(svg.find("<path class=\"cells\" fill=\"#555555\""), std::string::npos);
   EXPECT_NE(svg.find("fill=\"white\" stroke=\"#9467bd\""), std::string::npos);  // the refused correction is hollow
 }
 
