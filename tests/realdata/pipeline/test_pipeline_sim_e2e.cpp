@@ -7,12 +7,16 @@
 // the truly NLOS satellites below 30 deg must be flagged (skyray mode).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <string>
 #include <unistd.h>
 
+#include "ports/common/fixed_fields.hpp"
+#include "ports/report/eval_figures.hpp"
 #include "ports/report/eval_report.hpp"
 #include "ports/report/run_driver.hpp"
 #include "ports/sim/sim_runner.hpp"
@@ -20,6 +24,19 @@
 
 namespace skyray {
 namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Data rows of a CSV file, split (header dropped).
+std::vector<std::vector<std::string>> csv_rows(const std::string& path) {
+  std::ifstream f(path);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  std::getline(f, line);
+  while (std::getline(f, line))
+    if (!line.empty()) rows.push_back(ports::split_csv(line));
+  return rows;
+}
 
 const ports::MethodScore* find(const ports::EvalResult& r, const char* m) {
   for (const auto& s : r.methods)
@@ -136,6 +153,45 @@ TEST_F(PipelineSimE2e, CrWlsBeatsWlsAndLowSatellitesAreDetected) {
   // Where a reflector was found, the delay must match the simulator's path geometry.
   EXPECT_GT(sky.delay_pairs, 30);
   EXPECT_LT(sky.delay_abs_err_median_m, 1.0);
+  // reflectors.csv: one row per satellite-epoch with a delay, the same delay as
+  // sats.csv's, and an ENU offset P that is the reflection point: the exact
+  // path excess |P| - P.u with u from sats.csv's azimuth/elevation gives that
+  // delay back (to the rounding of the files: 0.01 deg, 0.01 m). A reflection
+  // point in the map frame, or mirrored, would not.
+  std::map<std::string, std::vector<std::string>> sat_rows;
+  for (const auto& w : csv_rows(root_ + "/skyray/sats.csv")) sat_rows[w[0] + "," + w[1]] = w;
+  const auto refl = csv_rows(root_ + "/skyray/reflectors.csv");
+  long long corrected = 0;
+  for (const auto& kv : sat_rows) corrected += kv.second[5] == "NLOS_CORRECTED";
+  EXPECT_GE(static_cast<long long>(refl.size()), corrected);
+  EXPECT_GT(corrected, 30);
+  int checked = 0;
+  for (const auto& w : refl) {
+    ASSERT_EQ(w.size(), 8u);
+    const auto it = sat_rows.find(w[0] + "," + w[1]);
+    ASSERT_NE(it, sat_rows.end()) << w[0] << " " << w[1];
+    EXPECT_EQ(w[6], it->second[5]);  // the final class
+    EXPECT_NEAR(std::stod(w[5]), std::stod(it->second[6]), 1e-3);
+    const double az = std::stod(it->second[2]) * kPi / 180.0, el = std::stod(it->second[3]) * kPi / 180.0;
+    const double e = std::stod(w[2]), n = std::stod(w[3]), u = std::stod(w[4]);
+    const double excess = std::sqrt(e * e + n * n + u * u) -
+                          (e * std::sin(az) * std::cos(el) + n * std::cos(az) * std::cos(el) + u * std::sin(el));
+    EXPECT_NEAR(excess, std::stod(w[5]), 0.1) << w[0] << " " << w[1];
+    ++checked;
+  }
+  EXPECT_EQ(checked, static_cast<int>(refl.size()));
+  // map_top.csv: a snapshot every 10 s of the 60 s drive, and the figures drawn from it.
+  std::map<std::string, int> snapshots;
+  for (const auto& w : csv_rows(root_ + "/skyray/map_top.csv")) ++snapshots[w[0]];
+  EXPECT_EQ(snapshots.size(), 7u);
+  ports::FigureSummary figs;
+  std::string ferr;
+  ASSERT_TRUE(ports::write_figures(root_ + "/data", root_ + "/skyray", root_ + "/skyray/report", ports::FigureOptions(),
+                                   &figs, &ferr))
+      << ferr;
+  EXPECT_TRUE(figs.skyplot && figs.top_view && figs.focus_view);
+  EXPECT_EQ(figs.reflectors, static_cast<long long>(refl.size()));
+  EXPECT_GT(figs.map_cells, 1000);
 
   const ports::EvalResult paper = run_and_eval("paper", PipelineParams::paper_mode());
   ASSERT_EQ(paper.methods.size(), 4u);
