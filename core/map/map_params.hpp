@@ -133,6 +133,19 @@ struct MapParams {
   /// A reflector's leg toward the satellite may cross never-observed space above an
   /// occupied column (the usual case over the facade across a canyon); false: it must be LOS.
   bool clearance_accepts_unobserved = false;
+  /// The leg's march looks this many voxels (40 m at 0.5 m) down for an
+  /// unobserved column top, and as far above the window's top; 0: as detection
+  /// (unobserved_column_depth). Detection keeps a shallow look-down because a
+  /// false alarm de-weights a good range; a correction needs the leg to be
+  /// clear with some confidence, and in a canyon the leg from a low face the
+  /// LiDAR saw climbs over the facade across the street far above its highest
+  /// observed voxel, where the real building blocks it. Sweep over the six
+  /// 300 s drives (tests/tools/clearance_depth_sweep.py, docs/pipeline.md
+  /// "Measured" item 12), depth 0 / 40 / 80 / 120 / 160: medium CR/WLS 0.289 /
+  /// 0.273 / 0.271 / 0.271 / 0.275, deep median delay error on seed 2 4.88 /
+  /// 4.52 / 1.37 / 1.37 / 1.37 m, deep CR/WLS median 0.954 / 0.954 / 0.959 /
+  /// 0.967 / 0.971 [-].
+  std::uint32_t clearance_column_depth_voxels = 80;
   std::uint32_t unobserved_column_depth = 16;  ///< look this many voxels down for the column top [-]
   /// A return whose point, raised by fov_top_margin_voxels, still lies inside the
   /// frame's vertical field of view (below its highest beam) marks its voxel's
@@ -188,6 +201,7 @@ struct MapParams {
     p.neighbourhood = Neighbourhood::k2x2x2;
     p.count_threshold = 3;
     p.delay_model = DelayModel::kPaperEq6;
+    p.clearance_column_depth_voxels = 0;  // no (b) in the paper; stated for clarity
     return p;
   }
 };

@@ -101,6 +101,12 @@ ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowM
     sweep_prm.unobserved_above_map_top = true;
   }
   RayMarcher sweep(map, sweep_prm);
+  MapParams leg_prm = prm;
+  if (prm.clearance_column_depth_voxels > 0) {
+    leg_prm.unobserved_column_depth = prm.clearance_column_depth_voxels;
+    leg_prm.unobserved_above_map_top = true;
+  }
+  const RayMarcher leg(map, leg_prm);
   double best_d = 1e300;
   std::uint32_t best_i = 0;
   // Ties go to the lower azimuth index, so the visiting order below cannot change the winner.
@@ -126,7 +132,7 @@ ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowM
     ++res.blocked_rays;
     const double dist = (p - antenna).norm();
     if (!keep_all && !beats_best(dist, i)) return;  // cannot win
-    const MarchResult up = marcher.march_from(p + prm.clearance_offset_m * u_sat, u_sat, 0.0, prm.march_mode, {});
+    const MarchResult up = leg.march_from(p + prm.clearance_offset_m * u_sat, u_sat, 0.0, prm.march_mode, {});
     if (up.outcome == RayOutcome::kNlos) return;
     if (up.outcome == RayOutcome::kLikelyBlocked && !prm.clearance_accepts_unobserved) return;
     ++res.candidates;

@@ -141,6 +141,7 @@ const char* map_params_problem(const MapParams& p) {
     return "map.unobserved_column_depth must be in [1, 256] voxels";
   if (!(p.extended_wall_depth_voxels >= 1 && p.extended_wall_depth_voxels <= 256))
     return "map.extended_wall_depth_voxels must be in [1, 256] voxels";
+  if (p.clearance_column_depth_voxels > 256) return "map.clearance_column_depth_voxels must be in [0, 256] voxels";
   if (!(p.extended_wall_max_tilt_deg >= 0.0 && p.extended_wall_max_tilt_deg <= 45.0))
     return "map.extended_wall_max_tilt_deg must be in [0, 45] deg";
   if (!(p.ego_sweep_half_width_m >= 0.0 && p.ego_sweep_half_width_m <= 5.0))

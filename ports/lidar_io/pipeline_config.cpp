@@ -140,6 +140,7 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
         else if (k == "reflector_extends_walls") ok = get(x, name, k, &m.reflector_extends_walls, err);
         else if (k == "extended_wall_max_tilt_deg") ok = get(x, name, k, &m.extended_wall_max_tilt_deg, err);
         else if (k == "extended_wall_depth_voxels") ok = get(x, name, k, &m.extended_wall_depth_voxels, err);
+        else if (k == "clearance_column_depth_voxels") ok = get(x, name, k, &m.clearance_column_depth_voxels, err);
         else if (k == "reflector_rule" || k == "delay_model") {
           std::string s;
           ok = get(x, name, k, &s, err);

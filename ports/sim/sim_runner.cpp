@@ -121,6 +121,30 @@ bool write_nlos_observed_csv(const std::string& path, const std::vector<GnssEpoc
   return std::fclose(f) == 0;
 }
 
+/// sim/reflections.csv: for every tracked reflected signal, the true reflection
+/// point minus the antenna in ENU and what reflected it (a static object's kind
+/// or `bus`). Not part of the dataset format: it lets a reflector that skyray
+/// found (the run's reflectors.csv) be compared with the one the signal used.
+bool write_reflections_csv(const std::string& path, const std::vector<GnssEpoch>& epochs, const Scene& scene) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) return false;
+  std::fprintf(f, "t,sat,east_m,north_m,up_m,delay_m,reflector,reflector_id\n");
+  for (const GnssEpoch& ep : epochs) {
+    for (const SatEpoch& se : ep.sats) {
+      if (!se.tracked || se.path.kind != PathKind::kReflected) continue;
+      char name[4];
+      se.sat.to_rinex(name);
+      const Eigen::Vector3d rel = se.path.reflection_point - se.antenna_enu;
+      const int id = se.path.reflector_id;
+      const bool is_static = id >= 0 && id < static_cast<int>(scene.statics.size());
+      std::fprintf(f, "%.3f,%s,%.2f,%.2f,%.2f,%.4f,%s,%d\n", ep.rx_time.to_seconds(), name, rel.x(), rel.y(), rel.z(),
+                   se.path.delay_m,
+                   is_static ? object_kind_name(scene.statics[static_cast<std::size_t>(id)].kind) : "bus", id);
+    }
+  }
+  return std::fclose(f) == 0;
+}
+
 bool write_objects_csv(const std::string& path, const Scene& scene) {
   // Debug/evaluation aid: the static scene as footprints (not part of the format).
   std::FILE* f = std::fopen(path.c_str(), "w");
@@ -349,8 +373,9 @@ bool run_sim(const SimOptions& opt, SimSummary* summary, std::string* err) {
     const Eigen::Vector3d approx = enu_to_ecef(antenna_enu(scene.ego, rig, 0.0), origin);
     if (!write_rinex_obs((out / "gnss/obs.rnx").string(), epochs, gs.systems, approx, 1.0 / gc.rate_hz) ||
         !write_nlos_csv((out / "truth/nlos.csv").string(), epochs) ||
-        !write_nlos_observed_csv((out / "sim/nlos_observed.csv").string(), epochs, scene, rig, model)) {
-      *err = opt.out_dir + ": cannot write gnss/obs.rnx, truth/nlos.csv or sim/nlos_observed.csv";
+        !write_nlos_observed_csv((out / "sim/nlos_observed.csv").string(), epochs, scene, rig, model) ||
+        !write_reflections_csv((out / "sim/reflections.csv").string(), epochs, scene)) {
+      *err = opt.out_dir + ": cannot write gnss/obs.rnx, truth/nlos.csv, sim/nlos_observed.csv or sim/reflections.csv";
       return false;
     }
     // The nav files the obs needs (copied into the dataset, never into the repo).

@@ -55,13 +55,18 @@ struct Street {
   PipelineParams params;
   /// r_map_enu: the map frame's orientation; the walls are built in ENU and
   /// rotated into it, so every verdict must come out as for the identity.
-  explicit Street(const PipelineParams& p, bool low_only = false,
+  /// kWide: a 40 m wall 15 m west and an 8 m one 20 m east (the leg test below).
+  enum Layout { kTwoWalls, kLowOnly, kWide };
+  explicit Street(const PipelineParams& p, Layout layout = kTwoWalls,
                   const Eigen::Matrix3d& r_map_enu = Eigen::Matrix3d::Identity())
       : params(p), r_map_enu_(r_map_enu) {
     EXPECT_EQ(map.init(p.map, storage->view()), Status::kOk);
     std::vector<LidarPoint> pts;
-    if (low_only) {
+    if (layout == kLowOnly) {
       add_wall(&pts, 10.0, -30.0, 30.0, -1.5, -0.6);
+    } else if (layout == kWide) {
+      add_wall(&pts, 20.0, -40.0, 40.0, -1.5, 8.0);
+      add_wall(&pts, -15.0, -40.0, 40.0, -1.5, 40.0);
     } else {
       add_wall(&pts, 10.0, -40.0, 40.0, -1.5, 5.0);
       add_wall(&pts, -10.0, -40.0, 40.0, -1.5, 30.0);
@@ -112,7 +117,7 @@ TEST(NlosClassifier, ReflectorOffsetIsInEnuWhateverTheMapFrame) {
   // those of the identity frame (a missing transpose would put it north or south).
   const Eigen::Matrix3d r = Eigen::AngleAxisd(0.5 * kPi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const RayVerdict a = Street(PipelineParams::skyray_mode()).classify(90.0, 20.0);
-  const RayVerdict b = Street(PipelineParams::skyray_mode(), false, r).classify(90.0, 20.0);
+  const RayVerdict b = Street(PipelineParams::skyray_mode(), Street::kTwoWalls, r).classify(90.0, 20.0);
   ASSERT_EQ(a.cls, SatClass::kNlosCorrected);
   ASSERT_EQ(b.cls, SatClass::kNlosCorrected);
   EXPECT_NEAR(b.delay_m, a.delay_m, 0.6);
@@ -149,6 +154,26 @@ TEST(NlosClassifier, SkyrayModeDistrustsAWallTopNeverSeenFromAbove) {
   EXPECT_EQ(s.classify(90.0, 60.0).cls, SatClass::kLos);
 }
 
+TEST(NlosClassifier, ReflectorLegLooksDeeperForUnobservedTops) {
+  // kWide street, satellite east at 20 deg: the direct ray meets the 8 m east
+  // wall at 20 tan 20 = 7.28 m (blocked). The specular point on the west wall is
+  // at 15 tan 20 = 5.46 m; its leg toward the satellite crosses x = 20 m at
+  // 5.46 + 35 tan 20 = 18.2 m, 10.2 m (20 voxels) above that wall's top, which
+  // no beam of this frame observed. With the detection depth (16 voxels, 8 m)
+  // the leg is clear and the satellite corrected by 2 x 15 cos 20 = 28.2 m; a
+  // 40-voxel look-down finds the unobserved top under the leg, so the leg may be
+  // blocked and the satellite is de-weighted instead.
+  PipelineParams p = skyray_grid_frames();
+  p.map.clearance_column_depth_voxels = 0;
+  const RayVerdict shallow = Street(p, Street::kWide).classify(90.0, 20.0);
+  ASSERT_EQ(shallow.cls, SatClass::kNlosCorrected);
+  EXPECT_NEAR(shallow.delay_m, 2.0 * 15.0 * std::cos(rad(20.0)), 0.6);
+  p.map.clearance_column_depth_voxels = 40;
+  const RayVerdict deep = Street(p, Street::kWide).classify(90.0, 20.0);
+  EXPECT_EQ(deep.cls, SatClass::kNlosDeweighted);
+  EXPECT_FALSE(deep.has_delay);
+}
+
 TEST(NlosClassifier, BlockedWithoutAnyClearReflectorIsDeweighted) {
   // West at 20 deg: blocked by the 30 m wall; a reflection would need the east
   // wall, whose return leg toward the west satellite hits the 30 m wall again.
@@ -160,7 +185,7 @@ TEST(NlosClassifier, BlockedWithoutAnyClearReflectorIsDeweighted) {
 }
 
 TEST(NlosClassifier, EmptySkyAboveTheMapIsLosByDefault) {
-  const Street s(skyray_grid_frames(), /*low_only=*/true);
+  const Street s(skyray_grid_frames(), Street::kLowOnly);
   EXPECT_EQ(s.classify(90.0, 40.0).cls, SatClass::kLosDefault);
   EXPECT_EQ(s.classify(0.0, 15.0).cls, SatClass::kLosDefault);
 }
