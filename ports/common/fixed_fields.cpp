@@ -61,11 +61,11 @@ bool parse_int(const std::string& text, long* value, bool* blank) {
   return true;
 }
 
-std::vector<std::string> split_csv(const std::string& line) {
+std::vector<std::string> split_csv(const std::string& line, char sep) {
   std::vector<std::string> out;
   std::string cur;
   for (char c : line) {
-    if (c == ',') {
+    if (c == sep) {
       out.push_back(cur);
       cur.clear();
     } else if (c != '\r') {

@@ -13,7 +13,7 @@ bool is_blank(const std::string& s);
 bool parse_real(const std::string& text, double* value, bool* blank = nullptr);
 bool parse_int(const std::string& text, long* value, bool* blank = nullptr);
 std::string trim(const std::string& s);
-/// The comma-separated fields of one CSV line (no quoting; a trailing CR dropped).
-std::vector<std::string> split_csv(const std::string& line);
+/// The sep-separated fields of one CSV line (no quoting; CRs dropped).
+std::vector<std::string> split_csv(const std::string& line, char sep = ',');
 
 }  // namespace skyray::ports

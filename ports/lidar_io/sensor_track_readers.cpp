@@ -18,17 +18,7 @@ std::vector<std::string> split(const std::string& line, char sep) {
     while (is >> w) out.push_back(w);
     return out;
   }
-  std::string cur;
-  for (char c : line) {
-    if (c == sep) {
-      out.push_back(cur);
-      cur.clear();
-    } else if (c != '\r') {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
+  return split_csv(line, sep);
 }
 
 std::string strip(const std::string& s) {
