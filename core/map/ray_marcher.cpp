@@ -61,11 +61,17 @@ class BrickCache {
 // True when a brick below k's brick, within the column depth the unobserved rule
 // looks down, holds points (torus-aliased: may say true for nothing, never false
 // for something). A climbing ray over such a brick cannot skip its own brick.
-bool column_bricks_below(const VoxelGrid& g, const VoxelKey& k, std::uint32_t depth_voxels) {
+// One read of the column's brick-level word (VoxelGrid::column_levels mirrors
+// brick_occupied exactly) instead of a lookup per brick below: a reflector
+// leg's 80-voxel look-down spans 10 bricks.
+std::uint32_t levels_below(const VoxelGrid& g, const VoxelKey& k, std::uint32_t depth_voxels) {
   const auto n = static_cast<std::int32_t>((depth_voxels + (1u << kBrickShift) - 1) >> kBrickShift);
-  for (std::int32_t i = 1; i <= n; ++i)
-    if (g.brick_occupied(VoxelKey{k.x, k.y, k.z - i * (1 << kBrickShift)})) return true;
-  return false;
+  const std::int32_t bz = k.z >> kBrickShift;
+  return g.column_levels(k.x >> kBrickShift, k.y >> kBrickShift) & brick_level_mask(bz - n, bz - 1);
+}
+
+bool column_bricks_below(const VoxelGrid& g, const VoxelKey& k, std::uint32_t depth_voxels) {
+  return levels_below(g, k, depth_voxels) != 0u;
 }
 
 /// The (x, y) voxel columns of brick b that hold any occupied voxel, as bit
@@ -149,11 +155,19 @@ bool unobserved_above_column(const SlidingWindowMap& map, const MapParams& prm, 
   const std::uint32_t oldest = map.ring().size() > 0 ? map.ring().frame(0).seq : 0u;
   const std::int32_t z_end = k.z - static_cast<std::int32_t>(depth);
   std::int32_t z = k.z - 1;
+  // The column's occupied brick levels (VoxelGrid::column_levels): bricks
+  // without one are passed without a cache lookup (a reflector leg looks 10
+  // bricks down, and the direct-mapped cache holds 4 levels).
+  const std::uint32_t levels = map.grid().column_levels(k.x >> kBrickShift, k.y >> kBrickShift);
   // Brick by brick: one cache lookup per brick, then the column's bits in it
   // (a deep column would otherwise cost a lookup per voxel at every step).
   while (z >= z_end) {
     const std::int32_t brick_lo = z & ~((1 << kBrickShift) - 1);  // lowest z index of this brick
     const std::int32_t lo = brick_lo > z_end ? brick_lo : z_end;
+    if (((levels >> (static_cast<std::uint32_t>(z >> kBrickShift) & (kBrickDimZ - 1))) & 1u) == 0u) {
+      z = brick_lo - 1;
+      continue;
+    }
     VoxelKey below{k.x, k.y, z};
     const BrickSlot* b = cache->get(below);
     if (b == nullptr) {
@@ -460,12 +474,16 @@ MarchResult march_fixed_block(const SlidingWindowMap& map, const MapParams& prm,
         // step in it); a torus alias (no slot) is as empty as an empty cell.
         memo_slot = cache.get(b);
         memo_empty = memo_slot == nullptr;
-        memo_look_down = unobs && column_bricks_below(g, b, prm.unobserved_column_depth);
+        const std::uint32_t levels = unobs ? levels_below(g, b, prm.unobserved_column_depth) : 0u;
+        memo_look_down = levels != 0u;
         memo_columns_below = 0;
         if (unobs && !(memo_empty && !memo_look_down)) {
           if (memo_slot != nullptr) memo_columns_below = occupied_columns(*memo_slot);
+          // Only the occupied brick levels (the others have no slot: the cache would say null).
           const auto n_below = static_cast<std::int32_t>((prm.unobserved_column_depth + 7u) >> kBrickShift);
-          for (std::int32_t i = 1; i <= n_below; ++i) {
+          const std::int32_t bz = b.z >> kBrickShift;
+          for (std::int32_t i = 1; i <= n_below && levels != 0u; ++i) {
+            if (((levels >> (static_cast<std::uint32_t>(bz - i) & (kBrickDimZ - 1))) & 1u) == 0u) continue;
             const BrickSlot* below = cache.get(VoxelKey{b.x, b.y, b.z - i * (1 << kBrickShift)});
             if (below != nullptr) memo_columns_below |= occupied_columns(*below);
           }

@@ -49,13 +49,19 @@ TEST(MarchReference, FastMarchEqualsTableReadEveryStep) {
   const Eigen::Vector3d a(-2.0, 14.0, 2.0);
   int blocked = 0, likely = 0, cases = 0, refused_floating = 0;
   int likely_above_top = 0;
-  for (int variant = 0; variant < 8; ++variant) {
+  for (int variant = 0; variant < 10; ++variant) {
     MapParams q;
     q.unobserved_requires_grounded_column = variant != 6;
     q.march_mode = variant >= 4 && variant <= 6 ? MarchMode::kVoxelDda : MarchMode::kFixedStep;
     if (variant == 7) {
       // The reflector sweep of (d): a deep column walk, and on above the window's top.
       q.unobserved_column_depth = q.extended_wall_depth_voxels;
+      q.unobserved_above_map_top = true;
+    }
+    if (variant >= 8) {
+      // The reflector leg's clearance march (80 voxels, 10 brick levels), and the
+      // deepest walk allowed (256 voxels: every level of the 32-level torus).
+      q.unobserved_column_depth = variant == 8 ? q.clearance_column_depth_voxels : 256u;
       q.unobserved_above_map_top = true;
     }
     q.neighbourhood = variant % 2 == 1 ? Neighbourhood::k3x3x3 : Neighbourhood::k2x2x2;
