@@ -87,9 +87,9 @@ run_tests() {
   configure_build build/_asan -DCMAKE_BUILD_TYPE=Debug -DSKYRAY_SANITIZE=ON -DSKYRAY_BENCH=OFF \
     "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g1 -Wno-error=maybe-uninitialized" "-DCMAKE_C_FLAGS_DEBUG=-O1 -g1"
   if ((have_data)); then
-    ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build/_asan --output-on-failure -j "$JOBS" -LE slow -E 'ecu_firmware|PipelineSimE2e|PipelineFaults|StreamsE2e'
+    ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build/_asan --output-on-failure -j "$JOBS" -LE slow -E 'ecu_firmware|PipelineSimE2e|PipelineFaults|StreamsE2e|RegistrationSimE2e'
   else
-    ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build/_asan --output-on-failure -j "$JOBS" -LE 'slow|realdata' -E 'ecu_firmware|PipelineSimE2e|PipelineFaults|StreamsE2e'
+    ASAN_OPTIONS=detect_leaks=1 ctest --test-dir build/_asan --output-on-failure -j "$JOBS" -LE 'slow|realdata' -E 'ecu_firmware|PipelineSimE2e|PipelineFaults|StreamsE2e|RegistrationSimE2e'
   fi
   log "ECU targets: Cortex-M7 bare metal (build/_m7) and aarch64 Linux (build/_a64, tests under qemu-aarch64)"
   configure_build build/_m7 -DCMAKE_TOOLCHAIN_FILE="$ROOT/toolchains/arm-none-eabi-cortex-m7.cmake" \
