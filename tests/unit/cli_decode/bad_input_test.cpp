@@ -87,4 +87,17 @@ TEST(DecodeBadInput, UsageErrorsAndMissingFile) {
   EXPECT_EQ(run_cli("decode velodyne /dev/null --model HDL-64").status, 2);
 }
 
+TEST(DecodeBadInput, EvalSkyplotTimesMustBeNumbers) {
+  // Parsed before any file is read: the dataset and run folders need not exist.
+  for (const char* bad : {"12x", "nan", "1,,2", "inf"}) {
+    const CliResult r = run_cli(std::string("eval /nonexistent/d /nonexistent/r --skyplot-t ") + bad + " --out /tmp/x");
+    EXPECT_EQ(r.status, 2) << bad;
+    EXPECT_NE(r.err.find("--skyplot-t"), std::string::npos) << bad << ": " << r.err;
+  }
+  const CliResult ok = run_cli("eval /nonexistent/d /nonexistent/r --skyplot-t 100.5,200 --out /tmp/x");
+  EXPECT_EQ(ok.status, 2);  // the times parse; the missing dataset is what fails
+  EXPECT_EQ(ok.err.find("--skyplot-t"), std::string::npos) << ok.err;
+  EXPECT_NE(ok.err.find("/nonexistent/d"), std::string::npos) << ok.err;
+}
+
 }  // namespace
