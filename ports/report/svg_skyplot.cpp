@@ -46,10 +46,11 @@ std::string svg_skyplot(const std::string& title, const std::vector<SkyplotPanel
   o += "<text x=\"" + num(w / 2.0) + "\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">" + esc(title) + "</text>\n";
   const double radius = 0.5 * cell - 30;
   for (int p = 0; p < n; ++p) {
+    const SkyplotPanel& panel = panels[static_cast<std::size_t>(p)];
     const double cx = (p % per_row) * cell + 0.5 * cell;
     const double cy = title_h + (p / per_row) * (cell + 20) + 20 + 0.5 * cell;
     o += "<text x=\"" + num(cx) + "\" y=\"" + num(cy - radius - 22) + "\" text-anchor=\"middle\">" +
-         esc(panels[p].title) + "</text>\n";
+         esc(panel.title) + "</text>\n";
     // Elevation rings every 30 deg (the horizon outermost) and the N/E/S/W axes.
     for (int el = 0; el < 90; el += 30) {
       o += "<circle cx=\"" + num(cx) + "\" cy=\"" + num(cy) + "\" r=\"" + num(radius * (90 - el) / 90.0) +
@@ -68,7 +69,7 @@ std::string svg_skyplot(const std::string& title, const std::vector<SkyplotPanel
       o += "<text x=\"" + num(cx + (radius + 10) * std::sin(a)) + "\" y=\"" + num(cy - (radius + 10) * std::cos(a) + 4) +
            "\" text-anchor=\"middle\">" + compass[k] + "</text>\n";
     }
-    for (const SkyplotSat& s : panels[p].sats) {
+    for (const SkyplotSat& s : panel.sats) {
       const char* fill = fill_of(s.cls);
       if (fill == nullptr || !std::isfinite(s.az_deg) || !std::isfinite(s.el_deg) || s.el_deg < 0.0 || s.el_deg > 90.0)
         continue;
