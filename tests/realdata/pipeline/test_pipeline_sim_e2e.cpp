@@ -7,6 +7,7 @@
 // the truly NLOS satellites below 30 deg must be flagged (skyray mode).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -180,6 +181,28 @@ TEST_F(PipelineSimE2e, CrWlsBeatsWlsAndLowSatellitesAreDetected) {
     ++checked;
   }
   EXPECT_EQ(checked, static_cast<int>(refl.size()));
+  // ... and where the delay is right, so is the point: against the simulator's
+  // true reflection points (sim/reflections.csv, the same antenna-relative ENU),
+  // the corrections within 0.5 m of the true delay lie within a few metres of the
+  // true point (300 s drives: median 1.0-1.9 m). A frame or sign error would put
+  // them tens of metres off.
+  std::map<std::string, std::vector<std::string>> true_refl;
+  for (const auto& w : csv_rows(root_ + "/data/sim/reflections.csv")) true_refl[w[0] + "," + w[1]] = w;
+  std::vector<double> point_err_m;
+  for (const auto& w : refl) {
+    const auto t = true_refl.find(w[0] + "," + w[1]);
+    if (w[6] != "NLOS_CORRECTED" || t == true_refl.end() || std::fabs(std::stod(w[5]) - std::stod(t->second[5])) > 0.5)
+      continue;
+    const double de = std::stod(w[2]) - std::stod(t->second[2]), dn = std::stod(w[3]) - std::stod(t->second[3]),
+                 du = std::stod(w[4]) - std::stod(t->second[4]);
+    point_err_m.push_back(std::sqrt(de * de + dn * dn + du * du));
+  }
+  ASSERT_GT(point_err_m.size(), 20u);
+  std::sort(point_err_m.begin(), point_err_m.end());
+  const double median_point_err_m = point_err_m[point_err_m.size() / 2];
+  std::printf("[skyray] reflection points of %zu accurate corrections: median %.2f m from the truth\n",
+              point_err_m.size(), median_point_err_m);
+  EXPECT_LT(median_point_err_m, 3.0);
   // map_top.csv: a snapshot every 10 s of the 60 s drive, and the figures drawn from it.
   std::map<std::string, int> snapshots;
   for (const auto& w : csv_rows(root_ + "/skyray/map_top.csv")) ++snapshots[w[0]];
