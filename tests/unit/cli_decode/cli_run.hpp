@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "ports/common/fixed_fields.hpp"
+
 namespace skyray::test {
 
 struct CliResult {
@@ -49,20 +51,7 @@ struct Csv {
   }
 };
 
-inline std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> f;
-  std::string cur;
-  for (char c : line) {
-    if (c == ',') {
-      f.push_back(cur);
-      cur.clear();
-    } else if (c != '\r') {
-      cur += c;
-    }
-  }
-  f.push_back(cur);
-  return f;
-}
+using ports::split_csv;  // ports/common/fixed_fields.hpp: the splitter the readers use
 
 inline Csv read_csv(const std::filesystem::path& p) {
   Csv c;
