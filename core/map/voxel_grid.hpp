@@ -13,6 +13,7 @@
 #pragma once
 #include <cstdint>
 
+#include "core/common/always_inline.hpp"
 #include "core/common/span.hpp"
 #include "core/common/status.hpp"
 #include "core/map/voxel_key.hpp"
@@ -160,18 +161,25 @@ class VoxelGrid {
 
   const VoxelSlot* find(const VoxelKey& k) const;
   /// Hints the cache about the slot and brick an add/remove of k will touch
-  /// (a no-op where the compiler has no prefetch).
-  void prefetch(const VoxelKey& k) const {
+  /// (a no-op where the compiler has no prefetch). Forced inline: gcc 12 finds
+  /// a function made only of __builtin_prefetch "const" (no side effects) and
+  /// then deletes its calls as unused; until session 23 the insert's and
+  /// evict's prefetches were not in the binary at all (objdump: no prefetcht0).
+  SKYRAY_ALWAYS_INLINE void prefetch(const VoxelKey& k) const {
 #if defined(__GNUC__)
     __builtin_prefetch(&slots_[home(pack_voxel_key(k))]);
-    __builtin_prefetch(&brick_slots_[brick_home(pack_voxel_key(brick_of(k)))]);
+    // The brick's key (the probe) and k's nibble, 80-336 bytes further on
+    // (another cache line for all but a few voxels of the brick).
+    const BrickSlot& b = brick_slots_[brick_home(pack_voxel_key(brick_of(k)))];
+    __builtin_prefetch(&b);
+    __builtin_prefetch(&b.nibbles[bit_in_brick(k) >> 1]);
 #else
     (void)k;
 #endif
   }
   /// Hints the cache about the table slot(s) where a lookup of voxel word w starts
   /// (a slot may straddle two cache lines).
-  void prefetch_slot(std::uint64_t w) const {
+  SKYRAY_ALWAYS_INLINE void prefetch_slot(std::uint64_t w) const {
 #if defined(__GNUC__)
     const VoxelSlot* s = &slots_[home(w)];
     __builtin_prefetch(s);

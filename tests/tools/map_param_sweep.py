@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
-"""The sweep behind map.clearance_column_depth_voxels (docs/pipeline.md "Measured" item 12).
+"""One map parameter swept over the six 300 s drives (docs/pipeline.md "Measured" item 12, docs/map.md).
 
-  clearance_depth_sweep.py <build> <datasets-dir> <work-dir> [--depths 0,40,80,120,160]
+  map_param_sweep.py <build> <datasets-dir> <work-dir> --key <map key> --values a,b,c
 
 Skyray mode on the six 300 s drives (medium and deep, seeds 1-3, named as
-pipeline_results.py --keep-datasets leaves them: medium-s1-300s, ...), with the
-reflector leg's look-down for unobserved column tops at each depth (0: the
-detection depth, unobserved_column_depth = 16). Prints one row per depth: CR/WLS
+pipeline_results.py --keep-datasets leaves them: medium-s1-300s, ...), with
+`map: {<key>: <value>}` as the only configuration change (e.g. --key
+clearance_column_depth_voxels --values 0,40,80,120,160: the reflector leg's
+look-down for unobserved column tops, 0 being the detection depth). Prints one row per value: CR/WLS
 pooled as docs/results-pipeline.md pools (per-seed means summed), the median
 |estimated - true| delay per seed and the corrections scored, and the final
 false-alarm rates. About 15 s per run; runs already in <work-dir> are reused.
@@ -24,7 +25,7 @@ def report(sky, ds, out, cfg):
         for cmd in ([sky, "run", ds, "--config", cfg, "--out", out], [sky, "eval", ds, out, "--out", os.path.join(out, "rep")]):
             r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
             if r.returncode != 0:
-                sys.exit(f"clearance_depth_sweep: {' '.join(cmd)}: {r.stderr.strip()}")
+                sys.exit(f"map_param_sweep: {' '.join(cmd)}: {r.stderr.strip()}")
     with open(rep) as f:
         return json.load(f)
 
@@ -34,22 +35,25 @@ def main():
     ap.add_argument("build")
     ap.add_argument("datasets")
     ap.add_argument("work")
-    ap.add_argument("--depths", default="0,40,80,120,160")
+    ap.add_argument("--key", required=True, help="a key of the map: section, e.g. carve_beams_per_frame")
+    ap.add_argument("--values", required=True, help="comma-separated values, one row each")
     a = ap.parse_args()
-    depths = [int(d) for d in a.depths.split(",")]
+    if not a.key.replace("_", "").isalnum():
+        sys.exit(f"map_param_sweep: --key {a.key!r} is not a config key")
+    values = a.values.split(",")
     build, data, work = (os.path.abspath(p) for p in (a.build, a.datasets, a.work))
     sky = os.path.join(build, "skyray")
     os.makedirs(work, exist_ok=True)
-    print("| leg look-down [voxels] | medium CR/WLS mean (median) | medium delay err [m] (pairs) | medium final FA 0-30 / 30-60 |"
+    print(f"| map.{a.key} | medium CR/WLS mean (median) | medium delay err [m] (pairs) | medium final FA 0-30 / 30-60 |"
           " deep CR/WLS mean (median) | deep delay err [m] (pairs) | deep final FA 30-60 |")
     print("|---:|---|---|---|---|---|---|")
-    for d in depths:
-        cfg = os.path.join(work, f"depth{d}.yaml")
+    for v in values:
+        cfg = os.path.join(work, f"{a.key}-{v}.yaml")
         with open(cfg, "w") as f:
-            f.write(f"map: {{clearance_column_depth_voxels: {d}}}\n")
+            f.write(f"map: {{{a.key}: {v}}}\n")
         cells = []
         for preset in ("medium", "deep"):
-            reps = [report(sky, os.path.join(data, f"{preset}-s{s}-300s"), os.path.join(work, f"{preset}-s{s}-d{d}"), cfg)
+            reps = [report(sky, os.path.join(data, f"{preset}-s{s}-300s"), os.path.join(work, f"{preset}-s{s}-{a.key}-{v}"), cfg)
                     for s in (1, 2, 3)]
             w = sum(r["methods"]["wls"]["mean_2d_m"] for r in reps)
             c = sum(r["methods"]["cr-wls"]["mean_2d_m"] for r in reps)
@@ -64,7 +68,7 @@ def main():
                 a = sum(r["nlos_detection"][k]["false_alarms"] for r in reps)
                 return f"{100.0 * a / n:.1f} %" if n else "-"
             cells.append(f"{fa(0)} / {fa(1)}" if preset == "medium" else fa(1))
-        print(f"| {d} | " + " | ".join(cells) + " |", flush=True)
+        print(f"| {v} | " + " | ".join(cells) + " |", flush=True)
 
 
 if __name__ == "__main__":
