@@ -29,8 +29,12 @@ template <std::uint32_t kFrames, std::uint32_t kPointsPerFrame, std::uint32_t kG
 struct StaticMapStorage {
   static_assert(kFrames > 0 && kPointsPerFrame > 0 && kVoxelsPerFrame > 0, "capacities must be positive");
   static_assert((kGridSlots & (kGridSlots - 1)) == 0 && kGridSlots >= 64, "grid slots: power of two >= 64");
-  static constexpr std::uint32_t kScratch = next_pow2(2 * kPointsPerFrame);
-  static constexpr std::uint32_t kDsIndex = kDownsample ? kScratch : 2;
+  /// The grouping table holds a frame's distinct voxels (at most kVoxelsPerFrame
+  /// are kept): 128 KB of index for the HDL-32E configuration, where sizing it by
+  /// points made 512 KB (of which a frame touched ~10 k scattered lines) and
+  /// pushed the grouping out of a 512 KB L2 (session 23).
+  static constexpr std::uint32_t kScratch = next_pow2(2 * kVoxelsPerFrame);
+  static constexpr std::uint32_t kDsIndex = kDownsample ? next_pow2(2 * kPointsPerFrame) : 2;
   static constexpr std::uint32_t kDsEntries = kDownsample ? kPointsPerFrame : 1;
 
   std::array<FrameRecord, kFrames> frames;
@@ -39,7 +43,7 @@ struct StaticMapStorage {
   std::array<std::uint32_t, kBrickCells> bricks;
   std::array<BrickSlot, kBrickSlots> brick_slots;
   std::array<std::uint32_t, kScratch> group_index;
-  std::array<ScratchEntry, kPointsPerFrame> group_entries;
+  std::array<ScratchEntry, kVoxelsPerFrame> group_entries;
   std::array<std::uint32_t, kDsIndex> ds_index;
   std::array<ScratchEntry, kDsEntries> ds_entries;
 

@@ -173,8 +173,8 @@ const char* map_params_problem(const MapParams& p) {
 
 Status SlidingWindowMap::init(const MapParams& params, const MapStorageView& s) {
   if (map_params_problem(params) != nullptr) return Status::kInvalidArgument;
-  if (s.points_per_frame == 0 || s.group_index.size() < 2 * std::size_t{s.points_per_frame} ||
-      s.group_entries.size() != s.points_per_frame) {
+  if (s.points_per_frame == 0 || s.voxels_per_frame == 0 || s.group_index.size() < 2 * std::size_t{s.voxels_per_frame} ||
+      s.group_entries.size() != s.voxels_per_frame) {
     return Status::kInvalidArgument;
   }
   params_ = params;
@@ -195,6 +195,7 @@ Status SlidingWindowMap::init(const MapParams& params, const MapStorageView& s) 
   if (st != Status::kOk) return st;
   st = group_.init(s.group_index, s.group_entries);
   if (st != Status::kOk) return st;
+  points_per_frame_ = s.points_per_frame;
   has_downsample_ = false;
   if (params.downsample_m > 0.0) {
     if (s.downsample_entries.size() != s.points_per_frame) return Status::kInvalidArgument;
@@ -285,7 +286,7 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
   rec.seq = seq;
   rec.point_count = 0;
   rec.voxel_count = 0;
-  const std::uint32_t cap = group_.capacity();  // points_per_frame
+  const std::uint32_t cap = points_per_frame_;
   const PointFilter keep(params_);
   const double ds_inv = params_.downsample_m > 0.0 ? 1.0 / params_.downsample_m : 0.0;
   group_.reset();
@@ -333,7 +334,9 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
     // The point as the map frame sees it (origin + cm offsets), its voxel and in-voxel offsets.
     lattice.locate(pp, &k, off);
     ScratchEntry* ge = group_.add(pack_voxel_key(k), off);
-    if (ge == nullptr) { ++rep.truncated; continue; }  // unreachable: <= cap distinct keys
+    // A new voxel beyond the first voxels_per_frame of the frame: no slot record
+    // could hold it (the frame ring keeps at most that many), so its points go.
+    if (ge == nullptr) { ++rep.truncated; continue; }
     if (fov_mark) {
       ge->flags |= below_top_beam(x + raise_s.x(), y + raise_s.y(), z + raise_s.z(), fov_tan_max) ? kScratchFovInside
                                                                                                 : kScratchFovEdge;

@@ -40,14 +40,16 @@ struct MapStorageView {
   Span<FrameRecord> frames;            ///< N_sw records
   Span<FrameVoxel> voxels;             ///< N_sw * voxels_per_frame
   std::uint32_t voxels_per_frame = 0;  ///< voxel records a frame slot holds
-  std::uint32_t points_per_frame = 0;  ///< points of one frame the insert takes (the grouping table's size)
+  std::uint32_t points_per_frame = 0;  ///< points of one frame the insert takes
   Span<VoxelSlot> slots;               ///< power of two
   Span<std::uint32_t> bricks;          ///< kBrickCells
   Span<BrickSlot> brick_slots;         ///< power of two (occupied bricks, ~ voxels / 20 in streets)
-  Span<std::uint32_t> group_index;     ///< power of two >= 2 * points_per_frame
-  Span<ScratchEntry> group_entries;    ///< points_per_frame
-  Span<std::uint32_t> downsample_index;   ///< like group_index; may be empty when downsample_m = 0
-  Span<ScratchEntry> downsample_entries;  ///< like group_entries; may be empty when downsample_m = 0
+  /// The insert's grouping table: one entry per distinct voxel of the frame, and
+  /// no frame keeps more than voxels_per_frame of them, so that is its size.
+  Span<std::uint32_t> group_index;     ///< power of two >= 2 * voxels_per_frame
+  Span<ScratchEntry> group_entries;    ///< voxels_per_frame
+  Span<std::uint32_t> downsample_index;   ///< power of two >= 2 * points_per_frame; may be empty when downsample_m = 0
+  Span<ScratchEntry> downsample_entries;  ///< points_per_frame; may be empty when downsample_m = 0
 };
 
 struct InsertReport {
@@ -145,6 +147,7 @@ class SlidingWindowMap {
   FrameRing ring_;
   FrameScratch group_;
   FrameScratch downsample_;
+  std::uint32_t points_per_frame_ = 0;  ///< MapStorageView::points_per_frame
   /// Column tops the current carve_frame() call has marked observed (b): a repeated
   /// mark by the same frame changes nothing, so it skips the table probe.
   RecentKeyFilter<9> marked_tops_;

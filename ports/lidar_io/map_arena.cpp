@@ -16,8 +16,8 @@ MapArena::MapArena(const MapCapacity& c) : cap_(c) {
   slots_.resize(cap_.grid_slots);
   bricks_.resize(kBrickCells);
   brick_slots_.resize(cap_.brick_slots);
-  group_index_.resize(pow2(2 * cap_.points_per_frame));
-  group_entries_.resize(cap_.points_per_frame);
+  group_index_.resize(pow2(2 * cap_.voxels_per_frame));  // one entry per kept voxel (map_storage.hpp)
+  group_entries_.resize(cap_.voxels_per_frame);
 }
 
 MapStorageView MapArena::view() {

@@ -146,7 +146,7 @@ TEST(NamedConfiguration, CapacitiesComeFromTheHeaderAndFitTheBudget) {
   using Map = ConfiguredMapStorage;
   EXPECT_EQ(sizeof(Map::frames) / sizeof(FrameRecord), config::kWindowFrames);
   EXPECT_EQ(sizeof(Map::voxels) / sizeof(FrameVoxel), std::size_t{config::kWindowFrames} * config::kVoxelsPerFrame);
-  EXPECT_EQ(sizeof(Map::group_entries) / sizeof(ScratchEntry), config::kPointsPerFrame);
+  EXPECT_EQ(sizeof(Map::group_entries) / sizeof(ScratchEntry), config::kVoxelsPerFrame);  // one per kept voxel
   EXPECT_EQ(sizeof(Map::slots) / sizeof(VoxelSlot), config::kGridSlots);
   EXPECT_EQ(sizeof(Map::brick_slots) / sizeof(BrickSlot), config::kBrickSlots);
   std::size_t total = 0;
