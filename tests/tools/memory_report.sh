@@ -250,7 +250,7 @@ bare-metal build to vlp16-small. Values below are read from the two builds' gene
 |---|---:|---:|---|
 $(cap_row LidarModel "sensor the frame sizes are for; the firmware's Velodyne decoder model")
 $(cap_row WindowFrames "N_sw: the paper's 200 (20 s at 10 Hz); 30 frames = 3 s keeps the window under 16 MiB (the medium-canyon 60-90 deg false alarms come from 1-5 s old points, docs/pipeline.md, so a short window costs little)")
-$(cap_row PointsPerFrame "points of one frame the map takes (its grouping table): a 10 Hz VLP-16 sweep has at most 16 x 1800 = 28 800 returns; HDL-32E ~69 k returns, 39 904 kept after the range/ego/ground filters on the 60 s medium drive (x1.6 margin)")
+$(cap_row PointsPerFrame "points of one frame the map takes (the grouping table holds its kVoxelsPerFrame voxels): a 10 Hz VLP-16 sweep has at most 16 x 1800 = 28 800 returns; HDL-32E ~69 k returns, 39 904 kept after the range/ego/ground filters on the 60 s medium drive (x1.6 margin)")
 $(cap_row VoxelsPerFrame "voxel records a window frame keeps (14 B each, docs/map.md): VLP-16 60 s medium and deep drives need < 8192 (6144 truncates), HDL-32E at most 10.2 k on the 300 s drives and the benchmark street")
 $(cap_row VoxelSizeM "hash voxel edge = the paper's 0.5 m march step (the coarse setting; 0.25 m would need 8x the slots)")
 $(cap_row GridSlots "power of two, x 0.85 load: VLP-16 30-frame window peaks at 37 k voxels (55.7 k allowed), HDL-32E 200-frame window at 127 k (446 k allowed)")
