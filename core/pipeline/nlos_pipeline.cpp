@@ -13,6 +13,7 @@ const char* pipeline_params_problem(const PipelineParams& p) {
   if (!(p.extended_wall_weight > 0.0 && p.extended_wall_weight <= 1.0)) return "extended_wall_weight must be in (0, 1]";
   if (p.extended_wall_min_usable < 0) return "extended_wall_min_usable must be >= 0";
   if (p.extended_wall_min_los < 0) return "extended_wall_min_los must be >= 0";
+  if (p.correction_min_usable < 0) return "correction_min_usable must be >= 0";
   if (!(p.max_delay_m > 0.0)) return "max_delay_m must be > 0";
   if (!(p.los_residual_limit_m >= 0.0 && std::isfinite(p.los_residual_limit_m)))
     return "los_residual_limit_m must be >= 0 (0 = off)";
@@ -179,6 +180,7 @@ void NlosPipeline::classify(const ObsEpoch& epoch, const Eigen::Vector3d& approx
     if (v.cls == SatClass::kNlosCorrected) ++out->n_corrected;
   }
   demote_extended_wall_corrections(out, params_.extended_wall_min_usable, params_.extended_wall_min_los);
+  demote_small_epoch_corrections(out, params_.correction_min_usable);
   demote_unchecked_corrections(out, params_.correction_min_redundancy);
 }
 
@@ -218,6 +220,11 @@ int demote_extended_wall_corrections(EpochOutput* out, int min_usable, int min_l
   const int los = out->n_usable - static_cast<int>(out->n_nlos);  // usable satellites the map (or a label) calls LOS
   if (out->n_usable >= min_usable && los >= min_los) return 0;
   return demote_corrections(out, true);
+}
+
+int demote_small_epoch_corrections(EpochOutput* out, int min_usable) {
+  if (out->n_usable >= min_usable) return 0;
+  return demote_corrections(out, false);
 }
 
 Status NlosPipeline::process_epoch(const ObsEpoch& epoch, const NavView& nav, Span<const OracleLabel> oracle,

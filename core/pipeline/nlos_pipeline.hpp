@@ -103,6 +103,10 @@ const char* pipeline_params_problem(const PipelineParams& params);
 /// unchecked, such a satellite is de-weighted instead
 /// (PipelineParams::extended_wall_min_usable / _min_los). Returns how many were.
 int demote_extended_wall_corrections(EpochOutput* out, int min_usable, int min_los);
+/// In an epoch with fewer than min_usable usable satellites every correction, a
+/// seen face's too, is de-weighted instead (PipelineParams::correction_min_usable;
+/// 0 = off). Returns how many were.
+int demote_small_epoch_corrections(EpochOutput* out, int min_usable);
 
 /// Without spare measurements a correction cannot be checked and the geometry
 /// alone decides how far it moves the fix (with 3 + one clock per constellation

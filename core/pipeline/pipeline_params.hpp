@@ -40,6 +40,17 @@ struct PipelineParams {
   /// Skyray mode's figures are the same with or without it (its map calls most
   /// deep satellites LOS; the usable-count gate acts there) [-].
   int extended_wall_min_los = 4;
+  /// Every correction, from a face the LiDAR saw too, needs this many usable
+  /// satellites in its epoch; below it the satellite is de-weighted instead. The
+  /// reason is extended_wall_min_usable's: with 5-7 satellites a wrong delay
+  /// moves the fix unchecked, and in the deep canyon the seen-face corrections
+  /// are wrong more often than not (the true reflection lies higher up a facade
+  /// the window never saw). Six 300 s drives, `deep`: corrections 56 -> 47,
+  /// pooled delay error 0.80 -> 0.45 m, CR/WLS median 0.959 -> 0.955, mean 0.971
+  /// either way; `medium` byte-identical (its epochs have 10 or more). 10 leaves
+  /// 7 corrections on `deep` (docs/pipeline.md "Measured" item 13). The paper
+  /// preset sets 0 [-].
+  int correction_min_usable = 8;
   /// Corrections need spare measurements: with fewer than this many usable
   /// satellites beyond the unknowns (3 + one receiver clock per constellation; QZSS and SBAS share GPS's) every
   /// correction of the epoch is de-weighted instead (demote_unchecked_corrections).
@@ -132,6 +143,7 @@ struct PipelineParams {
     p.k_w = 0.75;
     p.validate_corrections = false;
     p.correction_min_redundancy = 0;
+    p.correction_min_usable = 0;
     p.los_residual_limit_m = 0.0;
     p.nlos_clear_residual_m = 0.0;
     return p;

@@ -54,6 +54,10 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
       if (!get(v, name, key, &params->extended_wall_min_usable, err)) return false;
     } else if (key == "extended_wall_min_los") {
       if (!get(v, name, key, &params->extended_wall_min_los, err)) return false;
+    } else if (key == "correction_min_usable") {
+      if (!get(v, name, key, &params->correction_min_usable, err)) return false;
+      if (params->correction_min_usable < 0 || params->correction_min_usable > 64)
+        return fail(err, name, line, key, "must be in [0, 64] satellites");
     } else if (key == "extended_wall_weight") {
       if (!get(v, name, key, &params->extended_wall_weight, err)) return false;
       if (!(params->extended_wall_weight > 0.0 && params->extended_wall_weight <= 1.0))

@@ -37,6 +37,7 @@ def main():
     ap.add_argument("work")
     ap.add_argument("--key", required=True, help="a key of the map: section, e.g. carve_beams_per_frame")
     ap.add_argument("--values", required=True, help="comma-separated values, one row each")
+    ap.add_argument("--top-level", action="store_true", help="a pipeline key (top level of the YAML), not map.<key>")
     a = ap.parse_args()
     if not a.key.replace("_", "").isalnum():
         sys.exit(f"map_param_sweep: --key {a.key!r} is not a config key")
@@ -44,13 +45,13 @@ def main():
     build, data, work = (os.path.abspath(p) for p in (a.build, a.datasets, a.work))
     sky = os.path.join(build, "skyray")
     os.makedirs(work, exist_ok=True)
-    print(f"| map.{a.key} | medium CR/WLS mean (median) | medium delay err [m] (pairs) | medium final FA 0-30 / 30-60 |"
+    print(f"| {'' if a.top_level else 'map.'}{a.key} | medium CR/WLS mean (median) | medium delay err [m] (pairs) | medium final FA 0-30 / 30-60 |"
           " deep CR/WLS mean (median) | deep delay err [m] (pairs) | deep final FA 30-60 |")
     print("|---:|---|---|---|---|---|---|")
     for v in values:
         cfg = os.path.join(work, f"{a.key}-{v}.yaml")
         with open(cfg, "w") as f:
-            f.write(f"map: {{{a.key}: {v}}}\n")
+            f.write(f"{a.key}: {v}\n" if a.top_level else f"map: {{{a.key}: {v}}}\n")
         cells = []
         for preset in ("medium", "deep"):
             reps = [report(sky, os.path.join(data, f"{preset}-s{s}-300s"), os.path.join(work, f"{preset}-s{s}-{a.key}-{v}"), cfg)

@@ -317,6 +317,13 @@ TEST(PipelineConfig, ModeOverridesAndUnknownKeys) {
     EXPECT_FALSE(parse_pipeline_config(bad, "r.yaml", &p, &cap, &err)) << bad;
     EXPECT_EQ(err.field, "correction_min_redundancy") << bad;
   }
+  ASSERT_TRUE(parse_pipeline_config("correction_min_usable: 10\n", "u.yaml", &p, &cap, &err)) << err.to_string();
+  EXPECT_EQ(p.correction_min_usable, 10);
+  for (const char* bad : {"correction_min_usable: -1\n", "correction_min_usable: 65\n"}) {
+    err = ParseError();
+    EXPECT_FALSE(parse_pipeline_config(bad, "u.yaml", &p, &cap, &err)) << bad;
+    EXPECT_EQ(err.field, "correction_min_usable") << bad;
+  }
   err = ParseError();
   ASSERT_TRUE(parse_pipeline_config("map: {max_point_time_s: 2}\n", "t.yaml", &p, &cap, &err));
   ASSERT_NE(map_params_problem(p.map), nullptr);  // what skyray run reports before it starts

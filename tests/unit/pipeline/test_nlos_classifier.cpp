@@ -285,5 +285,38 @@ TEST(ExtendedWallGate, CorrectionsFromExtendedWallsNeedARedundantFix) {
   EXPECT_EQ(out->n_corrected, 1);
 }
 
+TEST(SmallEpochGate, EveryCorrectionNeedsEnoughUsableSatellites) {
+  auto out = std::make_unique<EpochOutput>();
+  out->n = 3;
+  out->sats[0].cls = SatClass::kNlosCorrected;  // a seen face's
+  out->sats[0].has_delay = true;
+  out->sats[0].delay_m = 9.0;
+  out->sats[1].cls = SatClass::kNlosCorrected;  // an extended wall's
+  out->sats[1].has_delay = true;
+  out->sats[1].delay_m = 14.0;
+  out->sats[1].extended_wall = true;
+  out->sats[2].cls = SatClass::kLos;
+  out->n_corrected = 2;
+  out->n_usable = 8;
+  out->n_nlos = 6;  // how many are called LOS does not matter to this gate
+  EXPECT_EQ(demote_small_epoch_corrections(out.get(), 8), 0);
+  EXPECT_EQ(out->sats[0].cls, SatClass::kNlosCorrected);
+  EXPECT_EQ(out->n_corrected, 2);
+  out->n_usable = 7;
+  EXPECT_EQ(demote_small_epoch_corrections(out.get(), 0), 0);  // off
+  EXPECT_EQ(out->n_corrected, 2);
+  EXPECT_EQ(demote_small_epoch_corrections(out.get(), 8), 2);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(out->sats[i].cls, SatClass::kNlosDeweighted);
+    EXPECT_FALSE(out->sats[i].has_delay);
+    EXPECT_EQ(out->sats[i].delay_m, 0.0);
+  }
+  EXPECT_EQ(out->sats[2].cls, SatClass::kLos);
+  EXPECT_EQ(out->n_corrected, 0);
+  // The presets: skyray mode gates at 8, the paper's rules do not gate.
+  EXPECT_EQ(PipelineParams::skyray_mode().correction_min_usable, 8);
+  EXPECT_EQ(PipelineParams::paper_mode().correction_min_usable, 0);
+}
+
 }  // namespace
 }  // namespace skyray
