@@ -310,19 +310,22 @@ TEST(PipelineConfig, ModeOverridesAndUnknownKeys) {
   // No correction without a spare measurement (skyray), the paper's rules without the gate.
   EXPECT_EQ(PipelineParams::skyray_mode().correction_min_redundancy, 1);
   EXPECT_EQ(PipelineParams::paper_mode().correction_min_redundancy, 0);
-  ASSERT_TRUE(parse_pipeline_config("correction_min_redundancy: 3\n", "r.yaml", &p, &cap, &err)) << err.to_string();
-  EXPECT_EQ(p.correction_min_redundancy, 3);
-  for (const char* bad : {"correction_min_redundancy: -1\n", "correction_min_redundancy: 21\n"}) {
-    err = ParseError();
-    EXPECT_FALSE(parse_pipeline_config(bad, "r.yaml", &p, &cap, &err)) << bad;
-    EXPECT_EQ(err.field, "correction_min_redundancy") << bad;
-  }
-  ASSERT_TRUE(parse_pipeline_config("correction_min_usable: 10\n", "u.yaml", &p, &cap, &err)) << err.to_string();
-  EXPECT_EQ(p.correction_min_usable, 10);
-  for (const char* bad : {"correction_min_usable: -1\n", "correction_min_usable: 65\n"}) {
-    err = ParseError();
-    EXPECT_FALSE(parse_pipeline_config(bad, "u.yaml", &p, &cap, &err)) << bad;
-    EXPECT_EQ(err.field, "correction_min_usable") << bad;
+  // The two correction gates: a value in range is taken, one past either end names the key.
+  struct Gate {
+    const char* key;
+    int max;
+    int PipelineParams::*field;
+  };
+  for (const Gate g : {Gate{"correction_min_redundancy", 20, &PipelineParams::correction_min_redundancy},
+                       Gate{"correction_min_usable", 64, &PipelineParams::correction_min_usable}}) {
+    const std::string key = g.key;
+    ASSERT_TRUE(parse_pipeline_config(key + ": 3\n", "r.yaml", &p, &cap, &err)) << key << err.to_string();
+    EXPECT_EQ(p.*g.field, 3) << key;
+    for (const int bad : {-1, g.max + 1}) {
+      err = ParseError();
+      EXPECT_FALSE(parse_pipeline_config(key + ": " + std::to_string(bad) + "\n", "r.yaml", &p, &cap, &err)) << key;
+      EXPECT_EQ(err.field, key) << bad;
+    }
   }
   err = ParseError();
   ASSERT_TRUE(parse_pipeline_config("map: {max_point_time_s: 2}\n", "t.yaml", &p, &cap, &err));

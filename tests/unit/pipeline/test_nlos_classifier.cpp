@@ -249,20 +249,27 @@ TEST(CorrectionRedundancy, NoCorrectionWithoutASpareMeasurement) {
   EXPECT_EQ(out->sats[2].cls, SatClass::kNlosCorrected);
 }
 
-TEST(ExtendedWallGate, CorrectionsFromExtendedWallsNeedARedundantFix) {
+/// An epoch of 3 satellites: 0 corrected from a seen face (9 m), 1 corrected
+/// from an extended wall (14 m), 2 LOS; 8 usable, 4 of them called NLOS.
+std::unique_ptr<EpochOutput> seen_and_extended_corrections() {
   auto out = std::make_unique<EpochOutput>();
   out->n = 3;
-  out->sats[0].cls = SatClass::kNlosCorrected;  // a seen reflector: always kept
+  out->sats[0].cls = SatClass::kNlosCorrected;
   out->sats[0].has_delay = true;
   out->sats[0].delay_m = 9.0;
-  out->sats[1].cls = SatClass::kNlosCorrected;  // an extended wall's
+  out->sats[1].cls = SatClass::kNlosCorrected;
   out->sats[1].has_delay = true;
   out->sats[1].delay_m = 14.0;
   out->sats[1].extended_wall = true;
   out->sats[2].cls = SatClass::kLos;
   out->n_corrected = 2;
   out->n_usable = 8;
-  out->n_nlos = 4;  // 4 of the 8 called LOS
+  out->n_nlos = 4;
+  return out;
+}
+
+TEST(ExtendedWallGate, CorrectionsFromExtendedWallsNeedARedundantFix) {
+  auto out = seen_and_extended_corrections();  // the seen face's correction is always kept here
   EXPECT_EQ(demote_extended_wall_corrections(out.get(), 8, 4), 0);
   EXPECT_EQ(out->sats[1].cls, SatClass::kNlosCorrected);
   out->n_nlos = 5;  // only 3 called LOS: the fix is not anchored by clean ranges
@@ -286,18 +293,7 @@ TEST(ExtendedWallGate, CorrectionsFromExtendedWallsNeedARedundantFix) {
 }
 
 TEST(SmallEpochGate, EveryCorrectionNeedsEnoughUsableSatellites) {
-  auto out = std::make_unique<EpochOutput>();
-  out->n = 3;
-  out->sats[0].cls = SatClass::kNlosCorrected;  // a seen face's
-  out->sats[0].has_delay = true;
-  out->sats[0].delay_m = 9.0;
-  out->sats[1].cls = SatClass::kNlosCorrected;  // an extended wall's
-  out->sats[1].has_delay = true;
-  out->sats[1].delay_m = 14.0;
-  out->sats[1].extended_wall = true;
-  out->sats[2].cls = SatClass::kLos;
-  out->n_corrected = 2;
-  out->n_usable = 8;
+  auto out = seen_and_extended_corrections();
   out->n_nlos = 6;  // how many are called LOS does not matter to this gate
   EXPECT_EQ(demote_small_epoch_corrections(out.get(), 8), 0);
   EXPECT_EQ(out->sats[0].cls, SatClass::kNlosCorrected);
