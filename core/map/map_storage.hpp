@@ -30,9 +30,9 @@ struct StaticMapStorage {
   static_assert(kFrames > 0 && kPointsPerFrame > 0 && kVoxelsPerFrame > 0, "capacities must be positive");
   static_assert((kGridSlots & (kGridSlots - 1)) == 0 && kGridSlots >= 64, "grid slots: power of two >= 64");
   /// The grouping table holds a frame's distinct voxels (at most kVoxelsPerFrame
-  /// are kept): 128 KB of index for the HDL-32E configuration, where sizing it by
-  /// points made 512 KB (of which a frame touched ~10 k scattered lines) and
-  /// pushed the grouping out of a 512 KB L2 (session 23).
+  /// are kept): 128 KB of index and 512 KB of entries for the HDL-32E
+  /// configuration. Sized by points it was 512 KB + 2 MB, for entries no frame
+  /// slot could keep (session 23; docs/map.md).
   static constexpr std::uint32_t kScratch = next_pow2(2 * kVoxelsPerFrame);
   static constexpr std::uint32_t kDsIndex = kDownsample ? next_pow2(2 * kPointsPerFrame) : 2;
   static constexpr std::uint32_t kDsEntries = kDownsample ? kPointsPerFrame : 1;
