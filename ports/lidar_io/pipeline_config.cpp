@@ -21,6 +21,15 @@ bool get(const YAML::Node& n, const std::string& file, const std::string& key, T
   return true;
 }
 
+/// A satellite count in [0, max] (the correction gates).
+bool get_satellites(const YAML::Node& n, const std::string& file, const std::string& key, int max, int* out,
+                    ParseError* err) {
+  if (!get(n, file, key, out, err)) return false;
+  if (*out < 0 || *out > max)
+    return fail(err, file, n.Mark().line + 1, key, "must be in [0, " + std::to_string(max) + "] satellites");
+  return true;
+}
+
 }  // namespace
 
 bool parse_pipeline_config(const std::string& yaml_text, const std::string& name, PipelineParams* params,
@@ -47,17 +56,13 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
     double d = 0.0;
     if (key == "mode") continue;
     if (key == "correction_min_redundancy") {
-      if (!get(v, name, key, &params->correction_min_redundancy, err)) return false;
-      if (params->correction_min_redundancy < 0 || params->correction_min_redundancy > 20)
-        return fail(err, name, line, key, "must be in [0, 20] satellites");
+      if (!get_satellites(v, name, key, 20, &params->correction_min_redundancy, err)) return false;
     } else if (key == "extended_wall_min_usable") {
       if (!get(v, name, key, &params->extended_wall_min_usable, err)) return false;
     } else if (key == "extended_wall_min_los") {
       if (!get(v, name, key, &params->extended_wall_min_los, err)) return false;
     } else if (key == "correction_min_usable") {
-      if (!get(v, name, key, &params->correction_min_usable, err)) return false;
-      if (params->correction_min_usable < 0 || params->correction_min_usable > 64)
-        return fail(err, name, line, key, "must be in [0, 64] satellites");
+      if (!get_satellites(v, name, key, 64, &params->correction_min_usable, err)) return false;
     } else if (key == "extended_wall_weight") {
       if (!get(v, name, key, &params->extended_wall_weight, err)) return false;
       if (!(params->extended_wall_weight > 0.0 && params->extended_wall_weight <= 1.0))
