@@ -635,7 +635,7 @@ MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3
   const auto max_iter = static_cast<std::uint32_t>(3.0 * prm.max_distance_m / v) + 8u;
   std::uint32_t written = 0;
   for (std::uint32_t it = 0; it < max_iter && dda.t_m <= prm.max_distance_m; ++it) {
-    if (climbing && dda.k[2] > top) {
+    if (climbing && dda.kz > top) {
       r.left_top = true;
       r.distance_m = dda.t_m;
       break;
@@ -645,8 +645,8 @@ MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3
     // only of an empty brick (an occupied one is traversed anyway).
     if (!g.brick_occupied(dda.key()) &&
         !(prm.unobserved_outcome && climbing && column_bricks_below(g, dda.key(), prm.unobserved_column_depth))) {
-      const Eigen::Vector3d lo((dda.k[0] >> kBrickShift) * brick_m, (dda.k[1] >> kBrickShift) * brick_m,
-                               (dda.k[2] >> kBrickShift) * brick_m);
+      const Eigen::Vector3d lo((dda.kx >> kBrickShift) * brick_m, (dda.ky >> kBrickShift) * brick_m,
+                               (dda.kz >> kBrickShift) * brick_m);
       const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m);
       const double t_exit = ray_box_exit_m(o, u, lo, hi);
       if (climbing && u.z() > 0.0) {
@@ -675,7 +675,7 @@ MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3
       r.outcome = RayOutcome::kNlos;
       r.distance_m = dda.t_m;
       r.blocking_count = c;
-      r.blocking_point_m = Eigen::Vector3d(dda.k[0] * v, dda.k[1] * v, dda.k[2] * v) +
+      r.blocking_point_m = Eigen::Vector3d(dda.kx * v, dda.ky * v, dda.kz * v) +
                            0.01 / c * Eigen::Vector3d(s->sum_cm[0], s->sum_cm[1], s->sum_cm[2]);
       break;
     }

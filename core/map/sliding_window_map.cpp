@@ -444,7 +444,7 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
   for (; it < max_iter && dda.t_m < length_m; ++it) {
     if (entered) {
       const BrickSlot* here = grid_.brick_occupied(dda.key()) ? grid_.find_brick(dda.key()) : nullptr;
-      const VoxelKey under{dda.k[0], dda.k[1], dda.k[2] - (1 << kBrickShift)};
+      const VoxelKey under{dda.kx, dda.ky, dda.kz - (1 << kBrickShift)};
       const BrickSlot* down = unobs && grid_.brick_occupied(under) ? grid_.find_brick(under) : nullptr;
       if (here == nullptr && down == nullptr) {
         // Nothing to carve or to mark here: jump to where the ray leaves the brick.
@@ -463,7 +463,7 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
     // The voxel's column in the brick below and in this one as one 16-bit word:
     // bit i is z index base_z - 8 + i, the voxel itself is bit in_brick + 8.
     constexpr std::int32_t kEdge = 1 << kBrickShift;
-    const auto in_brick = static_cast<std::uint32_t>(dda.k[2] & (kEdge - 1));
+    const auto in_brick = static_cast<std::uint32_t>(dda.kz & (kEdge - 1));
     const std::uint32_t column = (column_bits(*cur, dda.key()) << kEdge) | column_bits(*below_brick, dda.key());
     if (((column >> (in_brick + kEdge)) & 1u) != 0) {
       // A voxel whose effective count is already 0 (carved or retired before)
@@ -481,8 +481,8 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
       // is an occupied voxel. A top this frame already marked is skipped (the
       // mark would store the same seq).
       if (tops != 0) {
-        const VoxelKey top{dda.k[0], dda.k[1],
-                           dda.k[2] - static_cast<std::int32_t>(in_brick) - kEdge + highest_bit(tops)};
+        const VoxelKey top{dda.kx, dda.ky,
+                           dda.kz - static_cast<std::int32_t>(in_brick) - kEdge + highest_bit(tops)};
         const std::uint64_t w = pack_voxel_key(top);
         if (!marked_tops_.test_and_set(w)) mark_queue_.push(&grid_, w, seq);
       }

@@ -7,36 +7,34 @@
 #include <cmath>
 #include <limits>
 
+#include "core/common/always_inline.hpp"
 #include "core/map/voxel_key.hpp"
 
 namespace skyray {
 
+/// The traversal's state is scalar members, each written by name, never an
+/// array written at [axis]: with `k[a] += step[a]` gcc kept the whole DDA on
+/// the stack, and the next voxel key was read back as one 8-byte load of
+/// k[0..1] right after a 4-byte store into it, a store-forwarding failure on
+/// every step (perf, session 24: the carving loop's hottest instruction). Named
+/// scalars stay in registers; the choice of axis is the same arithmetic.
 struct VoxelDda {
-  /// Current voxel, per axis (indexed: a step adds to the axis it chose).
-  std::int32_t k[3] = {0, 0, 0};
-  double t_m = 0.0;          ///< distance along the ray where the current voxel was entered [m]
-  double t_max[3] = {0, 0, 0};
-  double t_delta[3] = {0, 0, 0};
-  int step[3] = {0, 0, 0};
+  std::int32_t kx = 0, ky = 0, kz = 0;  ///< current voxel
+  double t_m = 0.0;                     ///< distance along the ray where the current voxel was entered [m]
+  double tmx = 0.0, tmy = 0.0, tmz = 0.0;  ///< distance to the next face per axis (t_max) [m]
+  double tdx = 0.0, tdy = 0.0, tdz = 0.0;  ///< distance between faces per axis (t_delta) [m]
+  int sx = 0, sy = 0, sz = 0;              ///< step per axis: -1, 0 or +1
 
-  VoxelKey key() const { return VoxelKey{k[0], k[1], k[2]}; }
+  VoxelKey key() const { return VoxelKey{kx, ky, kz}; }
+  /// t_max of axis a (0 x, 1 y, 2 z), for tests and entry_m.
+  double t_max(int a) const { return a == 0 ? tmx : (a == 1 ? tmy : tmz); }
 
   /// Starts at distance t0_m along origin + t * dir (dir unit, finite).
-  void init(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t0_m, double voxel_m) {
-    for (int a = 0; a < 3; ++a) {
-      const double d = dir[a];
-      if (d > 0.0) {
-        step[a] = 1;
-        t_delta[a] = voxel_m / d;
-      } else if (d < 0.0) {
-        step[a] = -1;
-        t_delta[a] = -voxel_m / d;
-      } else {
-        step[a] = 0;
-        t_max[a] = std::numeric_limits<double>::infinity();
-        t_delta[a] = std::numeric_limits<double>::infinity();
-      }
-    }
+  SKYRAY_ALWAYS_INLINE void init(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t0_m,
+                                 double voxel_m) {
+    init_axis(dir.x(), voxel_m, &sx, &tdx, &tmx);
+    init_axis(dir.y(), voxel_m, &sy, &tdy, &tmy);
+    init_axis(dir.z(), voxel_m, &sz, &tdz, &tmz);
     restart(origin, dir, t0_m, voxel_m);
   }
 
@@ -44,18 +42,14 @@ struct VoxelDda {
   /// an init()): step and t_delta depend on those alone and are kept; the voxel
   /// and the next boundaries are computed as init() computes them (an empty-brick
   /// skip restarts thousands of times per frame of carving; three divisions fewer each).
-  void restart(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t0_m, double voxel_m) {
+  SKYRAY_ALWAYS_INLINE void restart(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t0_m,
+                                    double voxel_m) {
     const double inv = 1.0 / voxel_m;
     const Eigen::Vector3d p = origin + t0_m * dir;
     t_m = t0_m;
-    for (int a = 0; a < 3; ++a) {
-      k[a] = voxel_index(p[a], inv);
-      if (step[a] > 0) {
-        t_max[a] = t0_m + ((k[a] + 1) * voxel_m - p[a]) / dir[a];
-      } else if (step[a] < 0) {
-        t_max[a] = t0_m + (k[a] * voxel_m - p[a]) / dir[a];
-      }  // step 0: t_max stays infinite
-    }
+    restart_axis(p.x(), dir.x(), t0_m, voxel_m, inv, sx, &kx, &tmx);
+    restart_axis(p.y(), dir.y(), t0_m, voxel_m, inv, sy, &ky, &tmy);
+    restart_axis(p.z(), dir.z(), t0_m, voxel_m, inv, sz, &kz, &tmz);
   }
 
   /// Where the ray entered the current voxel (the last boundary crossed at or
@@ -63,9 +57,9 @@ struct VoxelDda {
   /// traversal would report for it.
   double entry_m() const {
     double e = -std::numeric_limits<double>::infinity();
-    for (int a = 0; a < 3; ++a) {
-      if (step[a] != 0 && t_max[a] - t_delta[a] > e) e = t_max[a] - t_delta[a];
-    }
+    if (sx != 0 && tmx - tdx > e) e = tmx - tdx;
+    if (sy != 0 && tmy - tdy > e) e = tmy - tdy;
+    if (sz != 0 && tmz - tdz > e) e = tmz - tdz;
     return e;
   }
 
@@ -75,24 +69,54 @@ struct VoxelDda {
   /// and as branches it was the carving beams' most mispredicted code. Carving
   /// over the 10 s medium drive: 6.94 M -> 4.50 M mispredicted branches
   /// (callgrind's branch model) for 9 % more instructions. Returns the axis.
-  int next() {
-    const int c10 = static_cast<int>(t_max[1] < t_max[0]);
-    const double t01 = std::min(t_max[0], t_max[1]);  // t_max[1] < t_max[0] ? t_max[1] : t_max[0]
-    const int c2 = static_cast<int>(t_max[2] < t01);
+  SKYRAY_ALWAYS_INLINE int next() {
+    const int c10 = static_cast<int>(tmy < tmx);
+    const double t01 = std::min(tmx, tmy);  // tmy < tmx ? tmy : tmx
+    const int c2 = static_cast<int>(tmz < t01);
     const int a = 2 * c2 + (1 - c2) * c10;
-    t_m = t_max[a];
-    t_max[a] += t_delta[a];
-    k[a] += step[a];
+    t_m = c2 != 0 ? tmz : t01;
+    const bool s0 = a == 0, s1 = a == 1, s2 = a == 2;
+    tmx = s0 ? tmx + tdx : tmx;
+    tmy = s1 ? tmy + tdy : tmy;
+    tmz = s2 ? tmz + tdz : tmz;
+    kx += s0 ? sx : 0;
+    ky += s1 ? sy : 0;
+    kz += s2 ? sz : 0;
     return a;
   }
 
   /// next(), and whether the step left the block of 2^shift voxels per axis
-  /// (a brick) the traversal was in: only the stepped axis changed, and its old
-  /// and new index differ above the low bits (arithmetic shift, so -1 and 0 lie
-  /// in different blocks, as with >> elsewhere).
-  bool next_crosses_brick(int shift) {
-    const int a = next();
-    return ((k[a] ^ (k[a] - step[a])) >> shift) != 0;
+  /// (a brick) the traversal was in: only the stepped axis changed (the others
+  /// XOR to 0), and its old and new index differ above the low bits (arithmetic
+  /// shift, so -1 and 0 lie in different blocks, as with >> elsewhere).
+  SKYRAY_ALWAYS_INLINE bool next_crosses_brick(int shift) {
+    const std::int32_t x0 = kx, y0 = ky, z0 = kz;
+    next();
+    return (((kx ^ x0) | (ky ^ y0) | (kz ^ z0)) >> shift) != 0;
+  }
+
+ private:
+  static void init_axis(double d, double voxel_m, int* step, double* t_delta, double* t_max) {
+    if (d > 0.0) {
+      *step = 1;
+      *t_delta = voxel_m / d;
+    } else if (d < 0.0) {
+      *step = -1;
+      *t_delta = -voxel_m / d;
+    } else {
+      *step = 0;
+      *t_max = std::numeric_limits<double>::infinity();
+      *t_delta = std::numeric_limits<double>::infinity();
+    }
+  }
+  static void restart_axis(double p, double d, double t0_m, double voxel_m, double inv, int step, std::int32_t* k,
+                           double* t_max) {
+    *k = voxel_index(p, inv);
+    if (step > 0) {
+      *t_max = t0_m + ((*k + 1) * voxel_m - p) / d;
+    } else if (step < 0) {
+      *t_max = t0_m + (*k * voxel_m - p) / d;
+    }  // step 0: t_max stays infinite
   }
 };
 

@@ -137,7 +137,7 @@ inline MarchResult reference_dda(const SlidingWindowMap& map, const MapParams& p
   dda.init(o, u, p.start_offset_m, v);
   r.distance_m = p.max_distance_m;
   for (int it = 0; it < 100000 && dda.t_m <= p.max_distance_m; ++it, dda.next()) {
-    if (climbing && dda.k[2] > g.top_z_index()) {
+    if (climbing && dda.kz > g.top_z_index()) {
       r.left_top = true;
       r.distance_m = dda.t_m;
       return r;
@@ -150,17 +150,17 @@ inline MarchResult reference_dda(const SlidingWindowMap& map, const MapParams& p
       r.outcome = RayOutcome::kNlos;
       r.distance_m = dda.t_m;
       r.blocking_count = c;
-      r.blocking_point_m = Eigen::Vector3d(dda.k[0] * v, dda.k[1] * v, dda.k[2] * v) +
+      r.blocking_point_m = Eigen::Vector3d(dda.kx * v, dda.ky * v, dda.kz * v) +
                            0.01 / c * Eigen::Vector3d(s->sum_cm[0], s->sum_cm[1], s->sum_cm[2]);
       return r;
     }
     if (p.unobserved_outcome && climbing && c == 0 && dda.t_m * hz >= p.unobserved_min_distance_m) {
       for (std::uint32_t dd = 1; dd <= p.unobserved_column_depth; ++dd) {
-        const VoxelSlot* b = g.find(VoxelKey{dda.k[0], dda.k[1], dda.k[2] - static_cast<std::int32_t>(dd)});
+        const VoxelSlot* b = g.find(VoxelKey{dda.kx, dda.ky, dda.kz - static_cast<std::int32_t>(dd)});
         if (b == nullptr) continue;
         if (VoxelGrid::effective_count(*b) == 0 && b->first_seq == kRetiredTransientSeq) continue;  // a mover's trail
         if (VoxelGrid::effective_count(*b) != 0 && (b->above_free_seq == 0 || b->above_free_seq < oldest) &&
-            reference_may_continue_upward(map, p, VoxelKey{dda.k[0], dda.k[1], dda.k[2] - static_cast<std::int32_t>(dd)})) {
+            reference_may_continue_upward(map, p, VoxelKey{dda.kx, dda.ky, dda.kz - static_cast<std::int32_t>(dd)})) {
           r.outcome = RayOutcome::kLikelyBlocked;
           r.distance_m = dda.t_m;
           r.blocking_point_m = o + dda.t_m * u;

@@ -31,12 +31,12 @@ TEST(VoxelDda, EachStepCrossesTheNearestFaceIntoTheVoxelTheRayEnters) {
     double t_prev = dda.t_m;
     for (int s = 0; s < 300; ++s) {
       const VoxelKey before = dda.key();
-      const double nearest = std::fmin(dda.t_max[0], std::fmin(dda.t_max[1], dda.t_max[2]));
+      const double nearest = std::fmin(dda.t_max(0), std::fmin(dda.t_max(1), dda.t_max(2)));
       dda.next();
       ASSERT_EQ(dda.t_m, nearest) << "ray " << ray << " step " << s;
       ASSERT_GE(dda.t_m, t_prev);
       t_prev = dda.t_m;
-      const int dx = dda.k[0] - before.x, dy = dda.k[1] - before.y, dz = dda.k[2] - before.z;
+      const int dx = dda.kx - before.x, dy = dda.ky - before.y, dz = dda.kz - before.z;
       ASSERT_EQ(std::abs(dx) + std::abs(dy) + std::abs(dz), 1) << "ray " << ray << " step " << s;
       axis_changes[dx != 0 ? 0 : (dy != 0 ? 1 : 2)] += 1;
       if (u.z() == 0.0) {
@@ -44,12 +44,12 @@ TEST(VoxelDda, EachStepCrossesTheNearestFaceIntoTheVoxelTheRayEnters) {
       }
       // Just past the crossing the ray is inside the new voxel (skip the rare
       // steps where another face lies within the probe distance: an edge or a corner).
-      const double next_face = std::fmin(dda.t_max[0], std::fmin(dda.t_max[1], dda.t_max[2]));
+      const double next_face = std::fmin(dda.t_max(0), std::fmin(dda.t_max(1), dda.t_max(2)));
       if (next_face - dda.t_m < 2e-6) continue;
       const Eigen::Vector3d p = o + (dda.t_m + 1e-6) * u;
-      ASSERT_EQ(voxel_index(p.x(), 1.0 / v), dda.k[0]) << "ray " << ray << " step " << s;
-      ASSERT_EQ(voxel_index(p.y(), 1.0 / v), dda.k[1]) << "ray " << ray << " step " << s;
-      ASSERT_EQ(voxel_index(p.z(), 1.0 / v), dda.k[2]) << "ray " << ray << " step " << s;
+      ASSERT_EQ(voxel_index(p.x(), 1.0 / v), dda.kx) << "ray " << ray << " step " << s;
+      ASSERT_EQ(voxel_index(p.y(), 1.0 / v), dda.ky) << "ray " << ray << " step " << s;
+      ASSERT_EQ(voxel_index(p.z(), 1.0 / v), dda.kz) << "ray " << ray << " step " << s;
     }
   }
   // All three axes were stepped along many times (the test covers each branch of the choice).
@@ -61,15 +61,15 @@ TEST(VoxelDda, TiesGoToTheLowestAxis) {
   VoxelDda dda;
   const Eigen::Vector3d u = Eigen::Vector3d(1.0, 1.0, 1.0).normalized();
   dda.init(Eigen::Vector3d(0.25, 0.25, 0.25), u, 0.0, 0.5);
-  ASSERT_EQ(dda.t_max[0], dda.t_max[1]);
-  ASSERT_EQ(dda.t_max[1], dda.t_max[2]);
+  ASSERT_EQ(dda.t_max(0), dda.t_max(1));
+  ASSERT_EQ(dda.t_max(1), dda.t_max(2));
   dda.next();
-  EXPECT_EQ(dda.k[0], 1);
-  EXPECT_EQ(dda.k[1], 0);
-  EXPECT_EQ(dda.k[2], 0);
+  EXPECT_EQ(dda.kx, 1);
+  EXPECT_EQ(dda.ky, 0);
+  EXPECT_EQ(dda.kz, 0);
   dda.next();  // y and z still tie: y first
-  EXPECT_EQ(dda.k[1], 1);
-  EXPECT_EQ(dda.k[2], 0);
+  EXPECT_EQ(dda.ky, 1);
+  EXPECT_EQ(dda.kz, 0);
 }
 
 TEST(VoxelDda, RestartEqualsInitBitForBit) {
@@ -88,12 +88,14 @@ TEST(VoxelDda, RestartEqualsInitBitForBit) {
     const double t0 = t(rng);
     a.restart(o, u, t0, 0.5);
     b.init(o, u, t0, 0.5);
-    for (int ax = 0; ax < 3; ++ax) {
-      ASSERT_EQ(a.k[ax], b.k[ax]) << "ray " << ray;
-      ASSERT_EQ(a.t_max[ax], b.t_max[ax]) << "ray " << ray;
-      ASSERT_EQ(a.t_delta[ax], b.t_delta[ax]) << "ray " << ray;
-      ASSERT_EQ(a.step[ax], b.step[ax]) << "ray " << ray;
-    }
+    ASSERT_TRUE(a.key() == b.key()) << "ray " << ray;
+    for (int ax = 0; ax < 3; ++ax) ASSERT_EQ(a.t_max(ax), b.t_max(ax)) << "ray " << ray;
+    ASSERT_EQ(a.tdx, b.tdx) << "ray " << ray;
+    ASSERT_EQ(a.tdy, b.tdy) << "ray " << ray;
+    ASSERT_EQ(a.tdz, b.tdz) << "ray " << ray;
+    ASSERT_EQ(a.sx, b.sx) << "ray " << ray;
+    ASSERT_EQ(a.sy, b.sy) << "ray " << ray;
+    ASSERT_EQ(a.sz, b.sz) << "ray " << ray;
     ASSERT_EQ(a.t_m, b.t_m);
   }
 }
