@@ -167,7 +167,10 @@ class VoxelGrid {
   /// evict's prefetches were not in the binary at all (objdump: no prefetcht0).
   SKYRAY_ALWAYS_INLINE void prefetch(const VoxelKey& k) const {
 #if defined(__GNUC__)
-    __builtin_prefetch(&slots_[home(pack_voxel_key(k))]);
+    // Both cache lines of the slot: a 40-byte slot straddles two for half of
+    // the homes, and add() writes its tail (session 24: whole epoch, 8 + 8
+    // pinned alternating rounds, min 25.1 / 24.0 -> 23.7 / 23.3 ms).
+    prefetch_slot(pack_voxel_key(k));
     // The brick's key (the probe) and k's nibble, 80-336 bytes further on
     // (another cache line for all but a few voxels of the brick).
     const BrickSlot& b = brick_slots_[brick_home(pack_voxel_key(brick_of(k)))];
