@@ -120,16 +120,22 @@ struct VoxelDda {
   }
 };
 
-/// Distance along the ray at which it leaves the axis-aligned box [lo, hi) (slab method).
-inline double ray_box_exit_m(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, const Eigen::Vector3d& lo,
-                             const Eigen::Vector3d& hi) {
+/// ray_box_exit_m for the cube of edge size_m whose low corner is
+/// (cx, cy, cz) * size_m (a brick), in scalars: the same operations, so the same
+/// bits. Through Eigen vectors the corner went to the stack as two 8-byte stores
+/// and came back as one 16-byte load for `lo + size`, a store-forwarding failure
+/// on every empty-brick skip (perf, session 24: a tenth of carve_beam's samples).
+SKYRAY_ALWAYS_INLINE double ray_cube_exit_m(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, std::int32_t cx,
+                                            std::int32_t cy, std::int32_t cz, double size_m) {
+  const std::int32_t c[3] = {cx, cy, cz};
   double t_exit = std::numeric_limits<double>::infinity();
   for (int a = 0; a < 3; ++a) {
+    const double lo = c[a] * size_m;
     if (dir[a] > 0.0) {
-      const double t = (hi[a] - origin[a]) / dir[a];
+      const double t = (lo + size_m - origin[a]) / dir[a];
       t_exit = t < t_exit ? t : t_exit;
     } else if (dir[a] < 0.0) {
-      const double t = (lo[a] - origin[a]) / dir[a];
+      const double t = (lo - origin[a]) / dir[a];
       t_exit = t < t_exit ? t : t_exit;
     }
   }

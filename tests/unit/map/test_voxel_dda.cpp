@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <random>
 
 #include "core/map/voxel_dda.hpp"
@@ -14,6 +16,18 @@
 
 namespace skyray {
 namespace {
+
+/// The slab method on Eigen vectors, as the empty-brick skips computed it
+/// before ray_cube_exit_m: the reference it must equal bit for bit.
+double box_exit_reference_m(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, const Eigen::Vector3d& lo,
+                            const Eigen::Vector3d& hi) {
+  double t_exit = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (dir[a] > 0.0) t_exit = std::fmin(t_exit, (hi[a] - origin[a]) / dir[a]);
+    else if (dir[a] < 0.0) t_exit = std::fmin(t_exit, (lo[a] - origin[a]) / dir[a]);
+  }
+  return t_exit;
+}
 
 TEST(VoxelDda, EachStepCrossesTheNearestFaceIntoTheVoxelTheRayEnters) {
   std::mt19937 rng(11);
@@ -98,6 +112,31 @@ TEST(VoxelDda, RestartEqualsInitBitForBit) {
     ASSERT_EQ(a.sz, b.sz) << "ray " << ray;
     ASSERT_EQ(a.t_m, b.t_m);
   }
+}
+
+TEST(VoxelDda, CubeExitEqualsTheBoxExitOfTheBrickBitForBit) {
+  // The skips leave a brick where ray_cube_exit_m says; a different last bit
+  // could restart the traversal in another voxel. Rays from inside and outside
+  // the brick, with axis-parallel components (no exit along that axis).
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> c(-40.0, 40.0), d(-1.0, 1.0);
+  std::uniform_int_distribution<int> b(-12, 12);
+  const double brick_m = 4.0;
+  int finite_exits = 0;
+  for (int ray = 0; ray < 20000; ++ray) {
+    Eigen::Vector3d u(d(rng), ray % 5 == 0 ? 0.0 : d(rng), ray % 7 == 0 ? 0.0 : d(rng));
+    if (u.norm() < 1e-3) continue;
+    u.normalize();
+    const Eigen::Vector3d o(c(rng), c(rng), c(rng));
+    const VoxelKey k{b(rng), b(rng), b(rng)};
+    const Eigen::Vector3d lo(k.x * brick_m, k.y * brick_m, k.z * brick_m);
+    const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m);
+    const double want = box_exit_reference_m(o, u, lo, hi);
+    const double got = ray_cube_exit_m(o, u, k.x, k.y, k.z, brick_m);
+    ASSERT_EQ(std::memcmp(&want, &got, sizeof got), 0) << "ray " << ray << ": " << want << " vs " << got;
+    finite_exits += std::isfinite(got) ? 1 : 0;
+  }
+  EXPECT_GT(finite_exits, 19000);
 }
 
 TEST(VoxelDda, NextCrossesBrickExactlyWhenTheBrickOfTheKeyChanges) {
