@@ -21,4 +21,28 @@ SweepMotion sweep_motion_between(const Eigen::Matrix3d& r0, const Eigen::Vector3
   return m;
 }
 
+namespace {
+
+SKYRAY_ALWAYS_INLINE void take_if_later(float t, double max_abs_s, double* best_s) {
+  const double d = t;
+  if (std::fabs(d) <= max_abs_s && d > *best_s) *best_s = d;
+}
+
+}  // namespace
+
+double latest_usable_time_s(Span<const float> times_s, double max_abs_s) {
+  double m0 = 0.0, m1 = 0.0, m2 = 0.0, m3 = 0.0;
+  const std::size_t n = times_s.size();
+  std::size_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    take_if_later(times_s[i], max_abs_s, &m0);
+    take_if_later(times_s[i + 1], max_abs_s, &m1);
+    take_if_later(times_s[i + 2], max_abs_s, &m2);
+    take_if_later(times_s[i + 3], max_abs_s, &m3);
+  }
+  for (; i < n; ++i) take_if_later(times_s[i], max_abs_s, &m0);
+  const double a = m0 > m1 ? m0 : m1, b = m2 > m3 ? m2 : m3;
+  return a > b ? a : b;
+}
+
 }  // namespace skyray

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "core/common/always_inline.hpp"
+#include "core/common/span.hpp"
 
 namespace skyray {
 
@@ -34,6 +35,13 @@ bool sweep_motion_plausible(const SweepMotion& m);
 /// (r1, t1) dt_s later (both: L -> map). Requires dt_s > 0 and rotations.
 SweepMotion sweep_motion_between(const Eigen::Matrix3d& r0, const Eigen::Vector3d& t0, const Eigen::Matrix3d& r1,
                                  const Eigen::Vector3d& t1, double dt_s);
+
+/// A sweep's span: its latest firing time t with |t| <= max_abs_s (a NaN is
+/// never usable), or 0 when no time after the start is usable. Exactly the
+/// maximum a single running max finds (a maximum does not depend on the order),
+/// kept in four independent maxima: one running max is a compare-and-select
+/// chain through every return (66 k per HDL-32E sweep, each insert).
+double latest_usable_time_s(Span<const float> times_s, double max_abs_s);
 
 /// The map insert's de-skew: Exp(omega dt) to second order,
 /// p0 = p + dt w x p + dt^2/2 w x (w x p) + v dt. The error is |w dt|^3 / 6

@@ -52,9 +52,7 @@ void NlosPipeline::set_tracks(Span<const TimedPose> odometry, Span<const TimedPo
 bool NlosPipeline::sweep_motion_for(const InterpolatedPose& start, double t_s, Span<const float> point_time_s,
                                     SweepMotion* m) const {
   // The sweep's span: its latest usable firing time (0.1 s for a 10 Hz Velodyne).
-  double span_s = 0.0;
-  for (const float dt : point_time_s)
-    if (std::fabs(dt) <= params_.map.max_point_time_s && dt > span_s) span_s = dt;
+  const double span_s = latest_usable_time_s(point_time_s, params_.map.max_point_time_s);
   if (span_s < 1e-3) return false;
   return sweep_motion_from_track(sensors_.odometry, start, t_s, span_s, odo_hint_, m);
 }

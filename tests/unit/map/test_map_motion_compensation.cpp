@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -220,6 +222,37 @@ TEST(MapMotionCompensation, ReturnMovedBeyondMaxRangeIsOutOfRange) {
   EXPECT_EQ(rep.status, Status::kOk);
   EXPECT_EQ(rep.out_of_range, 1u);
   EXPECT_EQ(rep.stored_points, 0u);
+}
+
+TEST(SweepSpan, LatestUsableTimeIsTheRunningMaximumForEveryLengthAndHostileTimes) {
+  // The span scan keeps four maxima; it must equal one running max over the
+  // same times, for every tail length, with NaN, infinities, negative times,
+  // times beyond the bound and -0.0 mixed in.
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> t(-0.2f, 0.2f);
+  std::uniform_int_distribution<int> kind(0, 9);
+  const double max_abs_s = 0.15;
+  int nonzero = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    std::vector<float> times(static_cast<std::size_t>(trial % 37));
+    for (float& x : times) {
+      switch (kind(rng)) {
+        case 0: x = std::numeric_limits<float>::quiet_NaN(); break;
+        case 1: x = (trial & 1) ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity(); break;
+        case 2: x = -0.0f; break;
+        case 3: x = 0.15f + 0.01f * t(rng); break;  // around the bound
+        default: x = t(rng);
+      }
+    }
+    double want = 0.0;
+    for (const float x : times)
+      if (std::fabs(x) <= max_abs_s && x > want) want = x;
+    const double got = latest_usable_time_s(Span<const float>(times.data(), times.size()), max_abs_s);
+    ASSERT_EQ(std::memcmp(&want, &got, sizeof got), 0) << "trial " << trial << ": " << want << " vs " << got;
+    nonzero += got > 0.0 ? 1 : 0;
+  }
+  EXPECT_GT(nonzero, 2000);  // most trials have a usable time after the start
+  EXPECT_EQ(latest_usable_time_s(Span<const float>(), max_abs_s), 0.0);
 }
 
 }  // namespace
