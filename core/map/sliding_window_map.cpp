@@ -449,7 +449,7 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
       if (here == nullptr && down == nullptr) {
         // Nothing to carve or to mark here: jump to where the ray leaves the brick.
         const VoxelKey bk = brick_of(dda.key());
-        const double t_exit = ray_cube_exit_m(o, u, bk.x, bk.y, bk.z, brick_m);
+        const double t_exit = dda.cube_exit_m(o, bk.x, bk.y, bk.z, brick_m);
         if (!(t_exit < length_m)) return it + 1u;
         dda.restart(o, u, t_exit + 1e-6, v);
         continue;  // still `entered`: the restart's brick is looked up next

@@ -24,6 +24,7 @@ struct VoxelDda {
   double tmx = 0.0, tmy = 0.0, tmz = 0.0;  ///< distance to the next face per axis (t_max) [m]
   double tdx = 0.0, tdy = 0.0, tdz = 0.0;  ///< distance between faces per axis (t_delta) [m]
   int sx = 0, sy = 0, sz = 0;              ///< step per axis: -1, 0 or +1
+  double ivx = 0.0, ivy = 0.0, ivz = 0.0;  ///< 1 / dir per axis (0 where dir is 0: never used there)
 
   VoxelKey key() const { return VoxelKey{kx, ky, kz}; }
   /// t_max of axis a (0 x, 1 y, 2 z), for tests and entry_m.
@@ -32,24 +33,41 @@ struct VoxelDda {
   /// Starts at distance t0_m along origin + t * dir (dir unit, finite).
   SKYRAY_ALWAYS_INLINE void init(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t0_m,
                                  double voxel_m) {
-    init_axis(dir.x(), voxel_m, &sx, &tdx, &tmx);
-    init_axis(dir.y(), voxel_m, &sy, &tdy, &tmy);
-    init_axis(dir.z(), voxel_m, &sz, &tdz, &tmz);
+    init_axis(dir.x(), voxel_m, &sx, &tdx, &tmx, &ivx);
+    init_axis(dir.y(), voxel_m, &sy, &tdy, &tmy, &ivy);
+    init_axis(dir.z(), voxel_m, &sz, &tdz, &tmz, &ivz);
     restart(origin, dir, t0_m, voxel_m);
   }
 
   /// init() at another distance along the same ray (same dir and voxel_m, after
   /// an init()): step and t_delta depend on those alone and are kept; the voxel
   /// and the next boundaries are computed as init() computes them (an empty-brick
-  /// skip restarts thousands of times per frame of carving; three divisions fewer each).
+  /// skip restarts thousands of times per frame of carving: no division here,
+  /// the face distances are multiplied by the inverse direction of init()).
   SKYRAY_ALWAYS_INLINE void restart(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, double t0_m,
                                     double voxel_m) {
     const double inv = 1.0 / voxel_m;
     const Eigen::Vector3d p = origin + t0_m * dir;
     t_m = t0_m;
-    restart_axis(p.x(), dir.x(), t0_m, voxel_m, inv, sx, &kx, &tmx);
-    restart_axis(p.y(), dir.y(), t0_m, voxel_m, inv, sy, &ky, &tmy);
-    restart_axis(p.z(), dir.z(), t0_m, voxel_m, inv, sz, &kz, &tmz);
+    restart_axis(p.x(), ivx, t0_m, voxel_m, inv, sx, &kx, &tmx);
+    restart_axis(p.y(), ivy, t0_m, voxel_m, inv, sy, &ky, &tmy);
+    restart_axis(p.z(), ivz, t0_m, voxel_m, inv, sz, &kz, &tmz);
+  }
+
+  /// Distance along the ray (origin + t dir, as given to init) at which it
+  /// leaves the cube of edge size_m whose low corner is (cx, cy, cz) * size_m
+  /// (a brick: the empty-brick skips). The slab method in scalars, with the
+  /// inverse direction: through Eigen lo/hi vectors the corner went to the
+  /// stack as two 8-byte stores and came back as one 16-byte load, a
+  /// store-forwarding failure per skip, and its divisions (and the restart's)
+  /// were most of what was left of a skip (perf, session 24).
+  SKYRAY_ALWAYS_INLINE double cube_exit_m(const Eigen::Vector3d& origin, std::int32_t cx, std::int32_t cy,
+                                          std::int32_t cz, double size_m) const {
+    double t_exit = std::numeric_limits<double>::infinity();
+    exit_axis(origin.x(), cx * size_m, size_m, sx, ivx, &t_exit);
+    exit_axis(origin.y(), cy * size_m, size_m, sy, ivy, &t_exit);
+    exit_axis(origin.z(), cz * size_m, size_m, sz, ivz, &t_exit);
+    return t_exit;
   }
 
   /// Where the ray entered the current voxel (the last boundary crossed at or
@@ -96,50 +114,36 @@ struct VoxelDda {
   }
 
  private:
-  static void init_axis(double d, double voxel_m, int* step, double* t_delta, double* t_max) {
+  static void exit_axis(double o, double lo, double size_m, int step, double inv_d, double* t_exit) {
+    if (step == 0) return;
+    const double t = ((step > 0 ? lo + size_m : lo) - o) * inv_d;
+    if (t < *t_exit) *t_exit = t;
+  }
+  static void init_axis(double d, double voxel_m, int* step, double* t_delta, double* t_max, double* inv_d) {
     if (d > 0.0) {
       *step = 1;
       *t_delta = voxel_m / d;
+      *inv_d = 1.0 / d;
     } else if (d < 0.0) {
       *step = -1;
       *t_delta = -voxel_m / d;
+      *inv_d = 1.0 / d;
     } else {
       *step = 0;
       *t_max = std::numeric_limits<double>::infinity();
       *t_delta = std::numeric_limits<double>::infinity();
+      *inv_d = 0.0;
     }
   }
-  static void restart_axis(double p, double d, double t0_m, double voxel_m, double inv, int step, std::int32_t* k,
+  static void restart_axis(double p, double inv_d, double t0_m, double voxel_m, double inv, int step, std::int32_t* k,
                            double* t_max) {
     *k = voxel_index(p, inv);
     if (step > 0) {
-      *t_max = t0_m + ((*k + 1) * voxel_m - p) / d;
+      *t_max = t0_m + ((*k + 1) * voxel_m - p) * inv_d;
     } else if (step < 0) {
-      *t_max = t0_m + (*k * voxel_m - p) / d;
+      *t_max = t0_m + (*k * voxel_m - p) * inv_d;
     }  // step 0: t_max stays infinite
   }
 };
-
-/// ray_box_exit_m for the cube of edge size_m whose low corner is
-/// (cx, cy, cz) * size_m (a brick), in scalars: the same operations, so the same
-/// bits. Through Eigen vectors the corner went to the stack as two 8-byte stores
-/// and came back as one 16-byte load for `lo + size`, a store-forwarding failure
-/// on every empty-brick skip (perf, session 24: a tenth of carve_beam's samples).
-SKYRAY_ALWAYS_INLINE double ray_cube_exit_m(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, std::int32_t cx,
-                                            std::int32_t cy, std::int32_t cz, double size_m) {
-  const std::int32_t c[3] = {cx, cy, cz};
-  double t_exit = std::numeric_limits<double>::infinity();
-  for (int a = 0; a < 3; ++a) {
-    const double lo = c[a] * size_m;
-    if (dir[a] > 0.0) {
-      const double t = (lo + size_m - origin[a]) / dir[a];
-      t_exit = t < t_exit ? t : t_exit;
-    } else if (dir[a] < 0.0) {
-      const double t = (lo - origin[a]) / dir[a];
-      t_exit = t < t_exit ? t : t_exit;
-    }
-  }
-  return t_exit;
-}
 
 }  // namespace skyray

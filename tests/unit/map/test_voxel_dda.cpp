@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <random>
 
@@ -17,8 +16,8 @@
 namespace skyray {
 namespace {
 
-/// The slab method on Eigen vectors, as the empty-brick skips computed it
-/// before ray_cube_exit_m: the reference it must equal bit for bit.
+/// The slab method on Eigen vectors with divisions, as the empty-brick skips
+/// computed it before VoxelDda::cube_exit_m.
 double box_exit_reference_m(const Eigen::Vector3d& origin, const Eigen::Vector3d& dir, const Eigen::Vector3d& lo,
                             const Eigen::Vector3d& hi) {
   double t_exit = std::numeric_limits<double>::infinity();
@@ -114,29 +113,38 @@ TEST(VoxelDda, RestartEqualsInitBitForBit) {
   }
 }
 
-TEST(VoxelDda, CubeExitEqualsTheBoxExitOfTheBrickBitForBit) {
-  // The skips leave a brick where ray_cube_exit_m says; a different last bit
-  // could restart the traversal in another voxel. Rays from inside and outside
-  // the brick, with axis-parallel components (no exit along that axis).
+TEST(VoxelDda, CubeExitIsTheSlabMethodsExitOfTheBrick) {
+  // The skips leave a brick where cube_exit_m says (with the traversal's
+  // inverse direction: a multiply per axis, not a division). Against the slab
+  // method with divisions: within rounding, and the ray just past the exit is
+  // outside the brick. Rays from inside and outside the brick, with
+  // axis-parallel components (no exit along that axis).
   std::mt19937 rng(21);
   std::uniform_real_distribution<double> c(-40.0, 40.0), d(-1.0, 1.0);
   std::uniform_int_distribution<int> b(-12, 12);
   const double brick_m = 4.0;
-  int finite_exits = 0;
+  int finite_exits = 0, left_inside_brick = 0;
   for (int ray = 0; ray < 20000; ++ray) {
     Eigen::Vector3d u(d(rng), ray % 5 == 0 ? 0.0 : d(rng), ray % 7 == 0 ? 0.0 : d(rng));
     if (u.norm() < 1e-3) continue;
     u.normalize();
     const Eigen::Vector3d o(c(rng), c(rng), c(rng));
     const VoxelKey k{b(rng), b(rng), b(rng)};
+    VoxelDda dda;
+    dda.init(o, u, 0.0, 0.5);
     const Eigen::Vector3d lo(k.x * brick_m, k.y * brick_m, k.z * brick_m);
     const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m);
     const double want = box_exit_reference_m(o, u, lo, hi);
-    const double got = ray_cube_exit_m(o, u, k.x, k.y, k.z, brick_m);
-    ASSERT_EQ(std::memcmp(&want, &got, sizeof got), 0) << "ray " << ray << ": " << want << " vs " << got;
-    finite_exits += std::isfinite(got) ? 1 : 0;
+    const double got = dda.cube_exit_m(o, k.x, k.y, k.z, brick_m);
+    ASSERT_NEAR(got, want, 1e-12 * (std::fabs(want) + 1.0)) << "ray " << ray;
+    if (!std::isfinite(got)) continue;
+    ++finite_exits;
+    const Eigen::Vector3d past = o + (got + 1e-6) * u;
+    const bool inside = (past.array() >= lo.array()).all() && (past.array() < hi.array()).all();
+    left_inside_brick += inside ? 1 : 0;
   }
   EXPECT_GT(finite_exits, 19000);
+  EXPECT_EQ(left_inside_brick, 0);
 }
 
 TEST(VoxelDda, NextCrossesBrickExactlyWhenTheBrickOfTheKeyChanges) {
