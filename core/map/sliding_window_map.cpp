@@ -443,16 +443,37 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
   std::uint32_t it = 0;
   for (; it < max_iter && dda.t_m < length_m; ++it) {
     if (entered) {
-      const BrickSlot* here = grid_.brick_occupied(dda.key()) ? grid_.find_brick(dda.key()) : nullptr;
-      const VoxelKey under{dda.kx, dda.ky, dda.kz - (1 << kBrickShift)};
-      const BrickSlot* down = unobs && grid_.brick_occupied(under) ? grid_.find_brick(under) : nullptr;
-      if (here == nullptr && down == nullptr) {
-        // Nothing to carve or to mark here: jump to where the ray leaves the brick.
-        const VoxelKey bk = brick_of(dda.key());
-        const double t_exit = dda.cube_exit_m(o, bk.x, bk.y, bk.z, brick_m);
-        if (!(t_exit < length_m)) return it + 1u;
-        dda.restart(o, u, t_exit + 1e-6, v);
-        continue;  // still `entered`: the restart's brick is looked up next
+      const BrickSlot* here = nullptr;
+      const BrickSlot* down = nullptr;
+      for (;;) {
+        here = grid_.brick_occupied(dda.key()) ? grid_.find_brick(dda.key()) : nullptr;
+        const VoxelKey under{dda.kx, dda.ky, dda.kz - (1 << kBrickShift)};
+        down = unobs && grid_.brick_occupied(under) ? grid_.find_brick(under) : nullptr;
+        if (here != nullptr || down != nullptr) break;
+        // Nothing to carve or to mark in this brick: walk on brick by brick
+        // (one visit each) while they stay empty, from each brick's exit face
+        // into its neighbour across it, and restart the voxel traversal just
+        // past the face of the first brick that is not. A voxel-level restart
+        // per empty brick (a point, three floors, the t_max setup: a serial
+        // chain) was most of a skip's time.
+        VoxelKey b = brick_of(dda.key());
+        double t0_m = 0.0;
+        for (;;) {
+          int axis = 0;
+          const double t_exit = dda.cube_exit_axis_m(o, b, brick_m, &axis);
+          if (!(t_exit < length_m)) return it + 1u;
+          t0_m = t_exit + 1e-6;  // where the restart will be: the loop's own bound and end test
+          if (!(++it < max_iter && t0_m < length_m)) return it;
+          if (axis == 0) b.x += dda.sx;
+          else if (axis == 1) b.y += dda.sy;
+          else b.z += dda.sz;
+          const VoxelKey bv{b.x << kBrickShift, b.y << kBrickShift, b.z << kBrickShift};
+          if (grid_.brick_occupied(bv) || (unobs && grid_.brick_occupied(VoxelKey{bv.x, bv.y, bv.z - (1 << kBrickShift)})))
+            break;
+        }
+        // The restart's own voxel decides its brick (a ray grazing an edge may
+        // be past the neighbour already): looked up again above.
+        dda.restart(o, u, t0_m, v);
       }
       cur = here != nullptr ? here : &kNoBrick;
       below_brick = down != nullptr ? down : &kNoBrick;

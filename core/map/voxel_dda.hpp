@@ -63,11 +63,27 @@ struct VoxelDda {
   /// were most of what was left of a skip (perf, session 24).
   SKYRAY_ALWAYS_INLINE double cube_exit_m(const Eigen::Vector3d& origin, std::int32_t cx, std::int32_t cy,
                                           std::int32_t cz, double size_m) const {
-    double t_exit = std::numeric_limits<double>::infinity();
-    exit_axis(origin.x(), cx * size_m, size_m, sx, ivx, &t_exit);
-    exit_axis(origin.y(), cy * size_m, size_m, sy, ivy, &t_exit);
-    exit_axis(origin.z(), cz * size_m, size_m, sz, ivz, &t_exit);
-    return t_exit;
+    int axis = 0;
+    return cube_exit_axis_m(origin, VoxelKey{cx, cy, cz}, size_m, &axis);
+  }
+  /// cube_exit_m, and the axis the ray leaves by (the lowest on a tie): a walk
+  /// at cube scale goes on into the neighbour along that axis.
+  SKYRAY_ALWAYS_INLINE double cube_exit_axis_m(const Eigen::Vector3d& origin, const VoxelKey& c, double size_m,
+                                               int* axis) const {
+    const double tx = face_m(origin.x(), c.x * size_m, size_m, sx, ivx);
+    const double ty = face_m(origin.y(), c.y * size_m, size_m, sy, ivy);
+    const double tz = face_m(origin.z(), c.z * size_m, size_m, sz, ivz);
+    double t = tx;
+    *axis = 0;
+    if (ty < t) {
+      t = ty;
+      *axis = 1;
+    }
+    if (tz < t) {
+      t = tz;
+      *axis = 2;
+    }
+    return t;
   }
 
   /// Where the ray entered the current voxel (the last boundary crossed at or
@@ -114,10 +130,10 @@ struct VoxelDda {
   }
 
  private:
-  static void exit_axis(double o, double lo, double size_m, int step, double inv_d, double* t_exit) {
-    if (step == 0) return;
-    const double t = ((step > 0 ? lo + size_m : lo) - o) * inv_d;
-    if (t < *t_exit) *t_exit = t;
+  /// Distance to the face of the cell [lo, lo + size_m) the ray leaves by along one axis (infinite without a step).
+  static double face_m(double o, double lo, double size_m, int step, double inv_d) {
+    if (step == 0) return std::numeric_limits<double>::infinity();
+    return ((step > 0 ? lo + size_m : lo) - o) * inv_d;
   }
   static void init_axis(double d, double voxel_m, int* step, double* t_delta, double* t_max, double* inv_d) {
     if (d > 0.0) {
