@@ -467,8 +467,10 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
           if (axis == 0) b.x += dda.sx;
           else if (axis == 1) b.y += dda.sy;
           else b.z += dda.sz;
-          const VoxelKey bv{b.x << kBrickShift, b.y << kBrickShift, b.z << kBrickShift};
-          if (grid_.brick_occupied(bv) || (unobs && grid_.brick_occupied(VoxelKey{bv.x, bv.y, bv.z - (1 << kBrickShift)})))
+          // A voxel of brick b (times, not <<: brick coordinates go negative).
+          constexpr std::int32_t kBrickEdge = 1 << kBrickShift;
+          const VoxelKey bv{b.x * kBrickEdge, b.y * kBrickEdge, b.z * kBrickEdge};
+          if (grid_.brick_occupied(bv) || (unobs && grid_.brick_occupied(VoxelKey{bv.x, bv.y, bv.z - kBrickEdge})))
             break;
         }
         // The restart's own voxel decides its brick (a ray grazing an edge may
