@@ -18,3 +18,4 @@ skyray_add_gtest(test_voxel_dda SOURCES test_voxel_dda.cpp LIBS skyray_map LABEL
 skyray_add_gtest(test_frame_ring SOURCES test_frame_ring.cpp LIBS skyray_map LABELS map)
 skyray_add_gtest(test_cm_voxel_lattice SOURCES test_cm_voxel_lattice.cpp LIBS skyray_map LABELS map)
 skyray_add_gtest(test_beam_top SOURCES test_beam_top.cpp LIBS skyray_map LABELS map)
+skyray_add_gtest(test_map_carve_reference SOURCES test_map_carve_reference.cpp LIBS skyray_map LABELS map)
