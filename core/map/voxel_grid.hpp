@@ -207,7 +207,15 @@ class VoxelGrid {
     return b != nullptr && brick_has(*b, k);
   }
   /// True when the brick (torus cell) of k holds at least one occupied voxel.
-  bool brick_occupied(const VoxelKey& k) const { return bricks_[brick_index(k)] != 0; }
+  /// Read from the cell's column word (column_levels_, an exact mirror of
+  /// bricks_ != 0: 64 KB for the whole torus) rather than from the cell's
+  /// counter in the 2 MB bricks_: after a GNSS epoch's ten inserts the marches
+  /// find the counters out of cache (perf, session 24: the counter's load was
+  /// the hottest instruction of the cold epoch's march).
+  bool brick_occupied(const VoxelKey& k) const {
+    const auto bz = static_cast<std::uint32_t>(k.z >> kBrickShift) & (kBrickDimZ - 1);
+    return ((column_levels(k.x >> kBrickShift, k.y >> kBrickShift) >> bz) & 1u) != 0;
+  }
   /// Highest occupied voxel z index (clamped to the histogram; conservative). Empty map: INT32_MIN/2.
   std::int32_t top_z_index() const;
   /// Brick levels holding voxels in the torus column of brick (bx, by): bit

@@ -106,7 +106,7 @@ int compare(const SlidingWindowMap& map, const std::map<Key, Cell>& ref) {
   std::size_t bits = 0;
   for (const VoxelSlot& s : map.grid().slots()) {
     if (s.key == kEmptyVoxelWord) continue;
-    if (!map.grid().brick_occupied(unpack_voxel_key(s.key))) ++diff;  // torus counter
+    if (!map.grid().brick_occupied(unpack_voxel_key(s.key))) ++diff;  // torus cell (its column word)
   }
   for (const auto& [key, cell] : ref) {
     (void)cell;
