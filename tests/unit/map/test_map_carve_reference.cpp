@@ -130,7 +130,7 @@ TEST(CarveReference, SkippingEmptyBricksCarvesAndMarksWhatAVoxelWalkDoes) {
   // Enough of both happened to mean something.
   EXPECT_GT(beams, 1000u);
   EXPECT_GT(carved, 150u);
-  EXPECT_GT(marked, 300u);
+  EXPECT_GT(marked, 150u);  // 523 on x86-64, 230 on aarch64 (other scene bits: its libm)
 }
 
 }  // namespace
