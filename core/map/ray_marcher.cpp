@@ -645,8 +645,7 @@ MarchResult RayMarcher::march_dda(const Eigen::Vector3d& o, const Eigen::Vector3
     // only of an empty brick (an occupied one is traversed anyway).
     if (!g.brick_occupied(dda.key()) &&
         !(prm.unobserved_outcome && climbing && column_bricks_below(g, dda.key(), prm.unobserved_column_depth))) {
-      const double t_exit =
-          dda.cube_exit_m(o, dda.kx >> kBrickShift, dda.ky >> kBrickShift, dda.kz >> kBrickShift, brick_m);
+      const double t_exit = dda.cube_exit_m(o, brick_of(dda.key()), brick_m);
       if (climbing && u.z() > 0.0) {
         // Leaves the map's top inside this empty brick: stop where an
         // unskipped traversal would (entering voxel row top + 1).

@@ -33,6 +33,8 @@ bool usable_rotation(const Eigen::Quaterniond& q, double tol, Eigen::Matrix3d* r
 /// each on session 21's VM, min 23.8 vs 24.9 ms, median 26.7 vs 26.9 ms (the
 /// commit before both: 25.6 / 27.7 ms).
 constexpr std::uint32_t kPrefetchAhead = 32;
+/// Voxels per brick edge.
+constexpr std::int32_t kEdge = 1 << kBrickShift;
 /// An absent brick for carve_beam: no voxel occupied, so its column bits are 0.
 constexpr BrickSlot kNoBrick{};
 
@@ -183,8 +185,7 @@ Status SlidingWindowMap::init(const MapParams& params, const MapStorageView& s) 
   // carve_beam's look-down masks (b): for a voxel at z index in_brick of its
   // brick, the voxels 1..d below it as bits of the 16-bit column word (the brick
   // below, then this one), d = min(unobserved_column_depth, in_brick + 8).
-  for (std::int32_t in_brick = 0; in_brick < (1 << kBrickShift); ++in_brick) {
-    constexpr std::int32_t kEdge = 1 << kBrickShift;
+  for (std::int32_t in_brick = 0; in_brick < kEdge; ++in_brick) {
     const auto depth = static_cast<std::int32_t>(std::min<std::uint32_t>(params.unobserved_column_depth, 2 * kEdge));
     const std::int32_t d_max = std::min(depth, in_brick + kEdge);
     look_down_mask_[static_cast<std::size_t>(in_brick)] = bit_range(in_brick + kEdge - d_max, in_brick + kEdge - 1);
@@ -427,7 +428,7 @@ void SlidingWindowMap::retire_transient_returns(std::uint32_t seq, InsertReport*
 std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen::Vector3d& u, double length_m,
                                            std::uint32_t seq) {
   const double v = params_.voxel_size_m;
-  const double brick_m = v * (1 << kBrickShift);
+  const double brick_m = v * kEdge;
   const bool unobs = params_.unobserved_outcome;
   VoxelDda dda;
   dda.init(o, u, 0.0, v);
@@ -447,7 +448,7 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
       const BrickSlot* down = nullptr;
       for (;;) {
         here = grid_.brick_occupied(dda.key()) ? grid_.find_brick(dda.key()) : nullptr;
-        const VoxelKey under{dda.kx, dda.ky, dda.kz - (1 << kBrickShift)};
+        const VoxelKey under{dda.kx, dda.ky, dda.kz - kEdge};
         down = unobs && grid_.brick_occupied(under) ? grid_.find_brick(under) : nullptr;
         if (here != nullptr || down != nullptr) break;
         // Nothing to carve or to mark in this brick: walk on brick by brick
@@ -468,9 +469,8 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
           else if (axis == 1) b.y += dda.sy;
           else b.z += dda.sz;
           // A voxel of brick b (times, not <<: brick coordinates go negative).
-          constexpr std::int32_t kBrickEdge = 1 << kBrickShift;
-          const VoxelKey bv{b.x * kBrickEdge, b.y * kBrickEdge, b.z * kBrickEdge};
-          if (grid_.brick_occupied(bv) || (unobs && grid_.brick_occupied(VoxelKey{bv.x, bv.y, bv.z - kBrickEdge})))
+          const VoxelKey bv{b.x * kEdge, b.y * kEdge, b.z * kEdge};
+          if (grid_.brick_occupied(bv) || (unobs && grid_.brick_occupied(VoxelKey{bv.x, bv.y, bv.z - kEdge})))
             break;
         }
         // The restart's own voxel decides its brick (a ray grazing an edge may
@@ -483,7 +483,6 @@ std::uint64_t SlidingWindowMap::carve_beam(const Eigen::Vector3d& o, const Eigen
     }
     // The voxel's column in the brick below and in this one as one 16-bit word:
     // bit i is z index base_z - 8 + i, the voxel itself is bit in_brick + 8.
-    constexpr std::int32_t kEdge = 1 << kBrickShift;
     const auto in_brick = static_cast<std::uint32_t>(dda.kz & (kEdge - 1));
     const std::uint32_t column = (column_bits(*cur, dda.key()) << kEdge) | column_bits(*below_brick, dda.key());
     if (((column >> (in_brick + kEdge)) & 1u) != 0) {

@@ -55,16 +55,15 @@ struct VoxelDda {
   }
 
   /// Distance along the ray (origin + t dir, as given to init) at which it
-  /// leaves the cube of edge size_m whose low corner is (cx, cy, cz) * size_m
+  /// leaves the cube of edge size_m whose low corner is c * size_m
   /// (a brick: the empty-brick skips). The slab method in scalars, with the
   /// inverse direction: through Eigen lo/hi vectors the corner went to the
   /// stack as two 8-byte stores and came back as one 16-byte load, a
   /// store-forwarding failure per skip, and its divisions (and the restart's)
   /// were most of what was left of a skip (perf, session 24).
-  SKYRAY_ALWAYS_INLINE double cube_exit_m(const Eigen::Vector3d& origin, std::int32_t cx, std::int32_t cy,
-                                          std::int32_t cz, double size_m) const {
+  SKYRAY_ALWAYS_INLINE double cube_exit_m(const Eigen::Vector3d& origin, const VoxelKey& c, double size_m) const {
     int axis = 0;
-    return cube_exit_axis_m(origin, VoxelKey{cx, cy, cz}, size_m, &axis);
+    return cube_exit_axis_m(origin, c, size_m, &axis);
   }
   /// cube_exit_m, and the axis the ray leaves by (the lowest on a tie): a walk
   /// at cube scale goes on into the neighbour along that axis.

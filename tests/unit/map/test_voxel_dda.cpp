@@ -135,7 +135,7 @@ TEST(VoxelDda, CubeExitIsTheSlabMethodsExitOfTheBrick) {
     const Eigen::Vector3d lo(k.x * brick_m, k.y * brick_m, k.z * brick_m);
     const Eigen::Vector3d hi = lo + Eigen::Vector3d::Constant(brick_m);
     const double want = box_exit_reference_m(o, u, lo, hi);
-    const double got = dda.cube_exit_m(o, k.x, k.y, k.z, brick_m);
+    const double got = dda.cube_exit_m(o, k, brick_m);
     ASSERT_NEAR(got, want, 1e-12 * (std::fabs(want) + 1.0)) << "ray " << ray;
     if (!std::isfinite(got)) continue;
     ++finite_exits;
