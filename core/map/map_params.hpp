@@ -55,6 +55,12 @@ struct MapParams {
   /// sweeps, for comparison (docs/map.md "Motion compensation").
   bool motion_compensation = true;
   double max_point_time_s = 0.25;   ///< |firing time| above this (or NaN) drops the return (bad_time) [s]
+  /// The de-skew and the rotation into the map are one affine map per firing
+  /// time, reused for the returns fired soon after, as long as the reuse moves
+  /// no return more than this (sweep_motion.hpp SweepMapTransform; 2 mm is a
+  /// fifth of the cm packing's step, and a twentieth of the second-order
+  /// de-skew's own error at 1 rad/s and 100 m). 0: evaluated per return [m].
+  double deskew_hold_error_m = 0.002;
   // --- ray march (Alg. 2) ----------------------------------------------------
   MarchMode march_mode = MarchMode::kFixedStep;
   double step_m = 0.5;              ///< Delta d_pix [m]

@@ -19,6 +19,9 @@ std::int16_t to_cm16(double v_m) {
   return static_cast<std::int16_t>(fast_round(v_m * 100.0));
 }
 
+/// A coordinate already in cm, |v| <= 100 max_range_m <= 30000, to int16.
+std::int16_t cm16_of(double v_cm) { return static_cast<std::int16_t>(fast_round(v_cm)); }
+
 /// Validated, renormalised rotation; false when the quaternion is unusable.
 bool usable_rotation(const Eigen::Quaterniond& q, double tol, Eigen::Matrix3d* r) {
   const double n = q.norm();
@@ -51,11 +54,12 @@ enum class PointVerdict : std::uint8_t { kKeep, kNonfinite, kOutOfRange, kEgo, k
 
 struct PointFilter {
   const MapParams* p;
-  double min_r2, max_r2, ground_z;
+  double min_r2, max_r2, max_r2_cm2, ground_z;
   explicit PointFilter(const MapParams& prm)
       : p(&prm),
         min_r2(prm.min_range_m * prm.min_range_m),
         max_r2(prm.max_range_m * prm.max_range_m),
+        max_r2_cm2(max_r2 * 1e4),
         ground_z(-prm.lidar_height_m + prm.ground_band_m) {}
   SKYRAY_ALWAYS_INLINE PointVerdict operator()(double x, double y, double z) const {
     // A NaN or infinite coordinate makes r2 NaN or infinite, which fails the
@@ -87,11 +91,15 @@ SKYRAY_ALWAYS_INLINE PackedPoint pack_point(const Eigen::Matrix3d& r, double x, 
 struct FrameDeskew {
   const float* times = nullptr;
   double max_abs_s = 0.0;
-  SweepDeskew deskew;
-  FrameDeskew(const LidarFrameInput& in, const MapParams& p)
+  SweepDeskew deskew;           ///< carving's beams: origin and direction at the firing time
+  SweepMapTransform to_map_cm;  ///< stored returns: de-skew, rotation and cm scale in one map
+  FrameDeskew(const LidarFrameInput& in, const MapParams& p, const Eigen::Matrix3d& r)
       : times(p.motion_compensation && !in.point_time_s.empty() ? in.point_time_s.data() : nullptr),
         max_abs_s(p.max_point_time_s),
-        deskew(in.motion) {}
+        deskew(in.motion),
+        to_map_cm(r, in.motion, 100.0,
+                  SweepMapTransform::hold_for_error_s(in.motion, p.deskew_hold_error_m, p.max_range_m,
+                                                      p.max_point_time_s)) {}
   bool on() const { return times != nullptr; }
   /// Firing time of return i, false when unusable (NaN, or beyond the bound
   /// that keeps a moved return inside the packable range).
@@ -101,17 +109,19 @@ struct FrameDeskew {
     return std::fabs(dt) <= max_abs_s;  // false for NaN
   }
   enum class Verdict : std::uint8_t { kKeep, kBadTime, kOutOfRange };
-  /// Return i (x, y, z as measured) moved into the sweep start's frame and
-  /// packed into *out. A return the motion carries past max_range (at most
-  /// |v| max_point_time_s) is out of range, which also keeps the cm packing
-  /// inside int16.
-  SKYRAY_ALWAYS_INLINE Verdict pack(std::size_t i, double x, double y, double z, const Eigen::Matrix3d& r,
-                                    double max_r2, PackedPoint* out) const {
+  /// Return i (x, y, z as measured, within max_range_m) moved into the sweep
+  /// start's frame, rotated into the map's and packed into *out. A return the
+  /// motion carries past max_range (at most |v| max_point_time_s) is out of
+  /// range, which also keeps the cm packing inside int16 (the rotation keeps
+  /// the norm, so the test reads the map-frame cm directly).
+  SKYRAY_ALWAYS_INLINE Verdict pack(std::size_t i, double x, double y, double z, double max_r2_cm2,
+                                    PackedPoint* out) {
     double dt = 0.0;
     if (!time_of(i, &dt)) return Verdict::kBadTime;
-    const Eigen::Vector3d p = deskew.point(Eigen::Vector3d(x, y, z), dt);
-    if (p.squaredNorm() > max_r2) return Verdict::kOutOfRange;
-    *out = pack_point(r, p.x(), p.y(), p.z());
+    double mx = 0.0, my = 0.0, mz = 0.0;
+    to_map_cm.apply(x, y, z, dt, &mx, &my, &mz);
+    if (mx * mx + my * my + mz * mz > max_r2_cm2) return Verdict::kOutOfRange;
+    *out = PackedPoint{cm16_of(mx), cm16_of(my), cm16_of(mz)};
     return Verdict::kKeep;
   }
 };
@@ -170,6 +180,9 @@ const char* map_params_problem(const MapParams& p) {
   }
   if (p.grounded_column_max_gap_voxels > 64) return "map.grounded_column_max_gap_voxels must be in [0, 64]";
   if (!(p.max_point_time_s > 0.0 && p.max_point_time_s <= 1.0)) return "map.max_point_time_s must be in (0, 1] s";
+  if (!(p.deskew_hold_error_m >= 0.0 && p.deskew_hold_error_m <= 0.05)) {
+    return "map.deskew_hold_error_m must be in [0, 0.05] m";
+  }
   return nullptr;
 }
 
@@ -223,7 +236,7 @@ std::uint32_t SlidingWindowMap::filter_points(const LidarFrameInput& in, Span<Pa
   if (!usable_rotation(in.q_map_lidar, params_.quat_norm_tolerance, &r)) return 0;
   if (frame_timing_problem(in, params_) != nullptr) return 0;
   const PointFilter keep(params_);
-  const FrameDeskew dsk(in, params_);
+  FrameDeskew dsk(in, params_, r);
   std::uint32_t n = 0;
   for (std::size_t i = 0; i < in.points.size(); ++i) {
     if (n >= out.size()) break;
@@ -232,7 +245,7 @@ std::uint32_t SlidingWindowMap::filter_points(const LidarFrameInput& in, Span<Pa
     if (keep(x, y, z) != PointVerdict::kKeep) continue;
     if (!dsk.on()) {
       out[n++] = pack_point(r, x, y, z);
-    } else if (dsk.pack(i, x, y, z, r, keep.max_r2, &out[n]) == FrameDeskew::Verdict::kKeep) {
+    } else if (dsk.pack(i, x, y, z, keep.max_r2_cm2, &out[n]) == FrameDeskew::Verdict::kKeep) {
       ++n;
     }
   }
@@ -301,7 +314,7 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
   lattice.init(rec.origin_m, rec.origin_key, voxel_cm_);
 
   // Pass 1: filter (in L as the return was measured), de-skew, rotate, pack and group by voxel.
-  const FrameDeskew dsk(in, params_);
+  FrameDeskew dsk(in, params_, r);
   rep.motion_compensated = dsk.on();
   std::uint32_t n_kept = 0;
   for (std::size_t i = 0; i < in.points.size(); ++i) {
@@ -318,7 +331,7 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
     if (!dsk.on()) {
       pp = pack_point(r, x, y, z);
     } else {
-      switch (dsk.pack(i, x, y, z, r, keep.max_r2, &pp)) {
+      switch (dsk.pack(i, x, y, z, keep.max_r2_cm2, &pp)) {
         case FrameDeskew::Verdict::kKeep: break;
         case FrameDeskew::Verdict::kBadTime: ++rep.bad_time; continue;
         case FrameDeskew::Verdict::kOutOfRange: ++rep.out_of_range; continue;
@@ -528,7 +541,7 @@ void SlidingWindowMap::carve_frame(const LidarFrameInput& in, std::uint32_t seq,
   // A different phase each frame: over a few frames the subsample covers every
   // beam direction instead of the same sparse fan (coverage matters more than count).
   const std::size_t phase = stride > 1 ? (std::size_t{seq} * 7919u) % stride : 0u;
-  const FrameDeskew dsk(in, params_);
+  const FrameDeskew dsk(in, params_, r);
   for (std::size_t i = phase; i < in.points.size(); i += stride) {
     const LidarPoint& lp = in.points[i];
     const Eigen::Vector3d d(lp.x_m, lp.y_m, lp.z_m);

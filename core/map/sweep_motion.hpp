@@ -8,6 +8,9 @@
 // blocking LOS rays at 30-60 deg (docs/map.md "Motion compensation"). The paper's
 // LOAM odometry de-skews its sweeps for the same reason.
 #pragma once
+#include <cmath>
+#include <cstdint>
+
 #include <Eigen/Core>
 
 #include "core/common/always_inline.hpp"
@@ -71,6 +74,51 @@ class SweepDeskew {
  private:
   double wx_, wy_, wz_;
   Eigen::Vector3d v_;
+};
+
+/// The insert's de-skew and rotation into the map frame as one affine map,
+/// m = s R (I + dt W + dt^2/2 W^2) p + s dt R v (W = [omega]x, s the output
+/// scale: 100 for cm): SweepDeskew::point followed by the rotation R, to the
+/// same second order. The map is evaluated at a return's firing time and
+/// reused for the returns fired within hold_s of that time; a Velodyne fires
+/// its 32 lasers within 37 us and sends them in that order, so one
+/// evaluation serves a firing or more. That leaves 9 multiplies and 9 adds
+/// per return where the de-skew and the rotation took about 53 operations
+/// (the largest part of the insert's per-point pass, docs/map.md).
+///
+/// Reusing the map of time t0 at time t moves a return by at most
+/// |t - t0| max|dm/dt|, and |dm/dt| = s |(W + t W^2) p + v| <= s (|w| |p|
+/// (1 + |w| |t|) + |v|). hold_for_error_s() turns an error budget into hold_s
+/// with |p| <= max_range_m and |t| <= max_abs_s, the insert's own bounds.
+class SweepMapTransform {
+ public:
+  /// r: rotation L -> map; m: the sweep's motion (sweep_motion_plausible);
+  /// scale: output units per metre; hold_s >= 0 (0: evaluated at every new time).
+  SweepMapTransform(const Eigen::Matrix3d& r, const SweepMotion& m, double scale, double hold_s);
+
+  /// Longest reuse that keeps every return within max_error_m of the map at
+  /// its own firing time (+infinity for a sensor at rest).
+  static double hold_for_error_s(const SweepMotion& m, double max_error_m, double max_range_m, double max_abs_s);
+
+  /// p (LiDAR frame, as measured at firing time dt_s) in the map frame's
+  /// orientation relative to the sweep start's origin, times scale. dt_s finite.
+  SKYRAY_ALWAYS_INLINE void apply(double x, double y, double z, double dt_s, double* ox, double* oy, double* oz) {
+    // False for the NaN time of the first call: every sweep starts with an evaluation.
+    if (!(std::fabs(dt_s - t0_s_) <= hold_s_)) evaluate(dt_s);
+    *ox = a_[0] * x + a_[1] * y + a_[2] * z + b_[0];
+    *oy = a_[3] * x + a_[4] * y + a_[5] * z + b_[1];
+    *oz = a_[6] * x + a_[7] * y + a_[8] * z + b_[2];
+  }
+  /// How many times the map was evaluated so far (tests and benchmarks).
+  std::uint32_t evaluations() const { return evaluations_; }
+
+ private:
+  void evaluate(double dt_s);
+  double rs_[9], rw_[9], rw2_[9];  ///< s R, s R W, s R W^2 (row-major)
+  double rv_[3];                   ///< s R v
+  double a_[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, b_[3] = {0, 0, 0};
+  double t0_s_, hold_s_;
+  std::uint32_t evaluations_ = 0;
 };
 
 }  // namespace skyray

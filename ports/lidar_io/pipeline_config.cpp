@@ -142,6 +142,7 @@ bool parse_pipeline_config(const std::string& yaml_text, const std::string& name
         else if (k == "carving") ok = get(x, name, k, &m.carving, err);
         else if (k == "motion_compensation") ok = get(x, name, k, &m.motion_compensation, err);
         else if (k == "max_point_time_s") ok = get(x, name, k, &m.max_point_time_s, err);
+        else if (k == "deskew_hold_error_m") ok = get(x, name, k, &m.deskew_hold_error_m, err);
         else if (k == "unobserved_outcome") ok = get(x, name, k, &m.unobserved_outcome, err);
         else if (k == "require_facing") ok = get(x, name, k, &m.require_facing, err);
         else if (k == "specular_tolerance_deg") ok = get(x, name, k, &m.specular_tolerance_deg, err);

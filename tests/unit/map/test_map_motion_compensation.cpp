@@ -4,6 +4,7 @@
 // was, and unusable timing is refused or counted, never silently rigid.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -120,6 +121,95 @@ TEST(SweepMotion, SecondOrderDeskewStaysWithinItsCubicBound) {
   }
 }
 
+/// 100 R (SweepDeskew::point(p, dt)): the insert's de-skew then rotation, in cm.
+Eigen::Vector3d deskew_then_rotate_cm(const Eigen::Matrix3d& r, const SweepMotion& m, const Eigen::Vector3d& p,
+                                      double dt) {
+  return 100.0 * (r * SweepDeskew(m).point(p, dt));
+}
+
+Eigen::Vector3d apply(SweepMapTransform* t, const Eigen::Vector3d& p, double dt) {
+  Eigen::Vector3d o;
+  t->apply(p.x(), p.y(), p.z(), dt, &o.x(), &o.y(), &o.z());
+  return o;
+}
+
+TEST(SweepMapTransform, EvaluatedAtEachTimeItIsTheDeskewThenTheRotation) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  SweepMotion m;
+  m.omega_rad_s = Eigen::Vector3d(0.3, -0.5, 2.0);
+  m.velocity_m_s = Eigen::Vector3d(20.0, -3.0, 1.0);
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).matrix();
+  SweepMapTransform t(r, m, 100.0, 0.0);  // hold 0: a new map at every new time
+  double worst_cm = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3d p(100.0 * u(rng), 100.0 * u(rng), 20.0 * u(rng));
+    const double dt = 0.25 * u(rng);
+    worst_cm = std::max(worst_cm, (apply(&t, p, dt) - deskew_then_rotate_cm(r, m, p, dt)).norm());
+  }
+  EXPECT_LT(worst_cm, 1e-8);  // the same series, only the operations' order differs
+  EXPECT_EQ(t.evaluations(), 2000u);
+}
+
+TEST(SweepMapTransform, ReusedWithinItsHoldNoReturnMovesMoreThanTheBudget) {
+  const double budget_m = 0.002, max_range_m = 120.0, max_abs_s = 0.25;
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(-1.2, Eigen::Vector3d(0.1, 0.2, 1.0).normalized()).matrix();
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  struct Case { Eigen::Vector3d w, v; };
+  // A corner at 0.6 rad/s and 8 m/s; the plausibility bounds (3 rad/s, 70 m/s).
+  for (const Case& c : {Case{{0.02, -0.01, 0.6}, {8.0, 0.3, 0.0}}, Case{{0.0, 1.0, 2.8}, {69.0, 5.0, 0.0}}}) {
+    SweepMotion m;
+    m.omega_rad_s = c.w;
+    m.velocity_m_s = c.v;
+    const double hold_s = SweepMapTransform::hold_for_error_s(m, budget_m, max_range_m, max_abs_s);
+    ASSERT_GT(hold_s, 0.0);
+    // HDL-32E order: a firing of 32 lasers 1.152 us apart every 55.3 us, over
+    // the whole allowed time span, at ranges up to max_range in every direction.
+    std::vector<double> times;
+    for (double tc = -max_abs_s; tc + 32 * 1.152e-6 <= max_abs_s; tc += 55.3e-6)
+      for (int l = 0; l < 32; ++l) times.push_back(tc + l * 1.152e-6);
+    // ...and once more in random order (no reuse to speak of, still within budget).
+    std::vector<double> shuffled = times;
+    std::shuffle(shuffled.begin(), shuffled.end(), rng);
+    for (const std::vector<double>* ts : {&times, &shuffled}) {
+      SweepMapTransform held(r, m, 100.0, hold_s);
+      double worst_cm = 0.0;
+      for (const double dt : *ts) {
+        Eigen::Vector3d p(u(rng), u(rng), u(rng));
+        p *= max_range_m / p.norm();
+        worst_cm = std::max(worst_cm, (apply(&held, p, dt) - deskew_then_rotate_cm(r, m, p, dt)).norm());
+      }
+      EXPECT_LE(worst_cm, 100.0 * budget_m) << c.w.norm() << " rad/s, shuffled " << (ts == &shuffled);
+      if (ts == &times && c.w.norm() < 1.0) {
+        // In firing order one evaluation serves half a firing or more (at this
+        // corner's rate the hold is 22 us of the firing's 37).
+        EXPECT_LE(held.evaluations(), times.size() / 16) << held.evaluations();
+      }
+    }
+    // The hold is what keeps it there: ten times longer and the budget is exceeded.
+    SweepMapTransform loose(r, m, 100.0, 10.0 * hold_s);
+    double worst_cm = 0.0;
+    for (const double dt : times) {
+      const Eigen::Vector3d p = max_range_m * Eigen::Vector3d(0.0, 1.0, 0.0);
+      worst_cm = std::max(worst_cm, (apply(&loose, p, dt) - deskew_then_rotate_cm(r, m, p, dt)).norm());
+    }
+    EXPECT_GT(worst_cm, 100.0 * budget_m) << c.w.norm() << " rad/s";
+  }
+}
+
+TEST(SweepMapTransform, AtRestOneEvaluationServesTheSweep) {
+  const SweepMotion rest;
+  const double hold_s = SweepMapTransform::hold_for_error_s(rest, 0.002, 120.0, 0.25);
+  EXPECT_TRUE(std::isinf(hold_s));
+  SweepMapTransform t(Eigen::Matrix3d::Identity(), rest, 100.0, hold_s);
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::Vector3d p(i, -i, 0.5 * i);
+    EXPECT_LT((apply(&t, p, 0.001 * i) - 100.0 * p).norm(), 1e-9);
+  }
+  EXPECT_EQ(t.evaluations(), 1u);
+}
+
 TEST(MapMotionCompensation, TurningSweepLandsWhereTheWorldIs) {
   const TurningSensor s;
   const TimedSweep f = pole_sweep(s);
@@ -153,6 +243,44 @@ TEST(MapMotionCompensation, SwitchedOffTheTimesAreIgnored) {
     EXPECT_EQ(timed[i].z_cm, rigid[i].z_cm);
   }
   EXPECT_FALSE(fx.map.insert_frame(f.input(s, true)).motion_compensated);
+}
+
+TEST(MapMotionCompensation, HeldTransformPacksAsThePerReturnOneWithinACentimetre) {
+  // A dense turning sweep in firing order (32 returns per firing, 55 us apart)
+  // over 0.1 s, with returns out to 110 m: the default hold against a map
+  // evaluated at every return's own time (deskew_hold_error_m = 0).
+  const TurningSensor s;
+  TimedSweep f;
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> az(-3.1, 3.1), el(-0.3, 0.15), range(3.0, 110.0);
+  for (int c = 0; c < 1800; ++c) {
+    for (int l = 0; l < 32; ++l) {
+      const double a = az(rng), e = el(rng), d = range(rng);
+      f.points.push_back(LidarPoint{static_cast<float>(d * std::cos(e) * std::cos(a)),
+                                    static_cast<float>(d * std::cos(e) * std::sin(a)), static_cast<float>(d * std::sin(e))});
+      f.times.push_back(static_cast<float>(c * 55.3e-6 + l * 1.152e-6));
+    }
+  }
+  MapParams exact_p;
+  exact_p.deskew_hold_error_m = 0.0;
+  Fx held_fx, exact_fx(exact_p);
+  std::vector<PackedPoint> held(f.points.size()), exact(f.points.size());
+  const std::uint32_t n = held_fx.map.filter_points(f.input(s, true), Span<PackedPoint>(held.data(), held.size()));
+  ASSERT_EQ(exact_fx.map.filter_points(f.input(s, true), Span<PackedPoint>(exact.data(), exact.size())), n);
+  ASSERT_GT(n, f.points.size() / 4);  // the rest: ground band and ego box
+  std::size_t moved = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const int dx = held[i].x_cm - exact[i].x_cm, dy = held[i].y_cm - exact[i].y_cm, dz = held[i].z_cm - exact[i].z_cm;
+    // 2 mm can tip an axis's rounding to the next centimetre, never further.
+    EXPECT_LE(std::max({std::abs(dx), std::abs(dy), std::abs(dz)}), 1) << i;
+    moved += (dx != 0 || dy != 0 || dz != 0) ? 1u : 0u;
+  }
+  EXPECT_LT(moved, n / 20u) << moved;  // most returns pack to the same centimetre
+  MapParams bad;
+  bad.deskew_hold_error_m = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(map_params_problem(bad), nullptr);
+  bad.deskew_hold_error_m = 0.1;
+  EXPECT_NE(map_params_problem(bad), nullptr);
 }
 
 TEST(MapMotionCompensation, CarvingBeamStartsWhereTheSensorWas) {
