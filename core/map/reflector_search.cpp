@@ -132,21 +132,37 @@ ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowM
     ++res.blocked_rays;
     const double dist = (p - antenna).norm();
     if (!keep_all && !beats_best(dist, i)) return;  // cannot win
-    const MarchResult up = leg.march_from(p + prm.clearance_offset_m * u_sat, u_sat, 0.0, prm.march_mode, {});
-    if (up.outcome == RayOutcome::kNlos) return;
-    if (up.outcome == RayOutcome::kLikelyBlocked && !prm.clearance_accepts_unobserved) return;
-    ++res.candidates;
     ReflectorCandidate c;
     c.azimuth_deg = az_deg;
     c.point_m = p;
     c.distance_m = dist;
     c.delay_m = nlos_delay_m(p - antenna, u_sat, sat_el_rad, prm.delay_model);
-    if (extended) {
-      specular_check_plane(wall, prm, antenna, u_sat, &c);
-      c.extended_wall = true;
-    } else if (fit_each) {
-      specular_check(map, prm, antenna, u_sat, &c);
+    c.extended_wall = extended;
+    const auto check_surface = [&] {
+      if (extended) {
+        specular_check_plane(wall, prm, antenna, u_sat, &c);
+      } else if (fit_each) {
+        specular_check(map, prm, antenna, u_sat, &c);
+      }
+    };
+    // Pruned, under the specular rule, a contender must pass both the
+    // clearance march and the specular check, and neither depends on the
+    // other, so the cheaper goes first: in the pipeline's sweeps a plane fit
+    // took 3.2 k cycles and a clearance march 15 k, and half the marches were
+    // for candidates the fit then rejected (session 25, bench_pipeline_epoch).
+    const bool surface_first = !keep_all && prm.reflector_rule == ReflectorRule::kSpecular;
+    if (surface_first) {
+      check_surface();
+      if (!c.specular_ok) {
+        ++res.specular_rejected;
+        return;
+      }
     }
+    const MarchResult up = leg.march_from(p + prm.clearance_offset_m * u_sat, u_sat, 0.0, prm.march_mode, {});
+    if (up.outcome == RayOutcome::kNlos) return;
+    if (up.outcome == RayOutcome::kLikelyBlocked && !prm.clearance_accepts_unobserved) return;
+    ++res.candidates;
+    if (!surface_first) check_surface();
     if (res.candidates_written < out.size()) out[res.candidates_written++] = c;
     if (prm.reflector_rule == ReflectorRule::kSpecular && !c.specular_ok) {
       ++res.specular_rejected;

@@ -44,7 +44,10 @@ double nlos_delay_m(const Eigen::Vector3d& p_rel, const Eigen::Vector3d& u_sat, 
 /// (all of them, in sweep order) go to the optional span until it is full.
 /// Without a span, sweep rays and candidates that can no longer beat the best
 /// are pruned (same best, found and status): blocked_rays, candidates and
-/// specular_rejected then count only the contenders.
+/// specular_rejected then count only the contenders, and under the specular
+/// rule a contender is checked for its surface before its path to the
+/// satellite (a rejected one is not marched: candidates counts those that
+/// passed both).
 ReflectorResult search_reflector(const RayMarcher& marcher, const SlidingWindowMap& map,
                                  const Eigen::Vector3d& antenna_map_m, const Eigen::Matrix3d& r_map_enu,
                                  double sat_az_rad, double sat_el_rad,
