@@ -144,12 +144,18 @@ Status VoxelGrid::add(const VoxelKey& k, std::uint32_t n, const std::int32_t s_c
   for (std::uint32_t d = 0; d <= max_probe_; ++d, i = (i + 1) & mask_) {
     VoxelSlot& s = slots_[i];
     if (s.key == w) {
+      // The nibble mirrors min(effective count, 15): one that was saturated and
+      // not carved stays 15, and its brick is not touched (near facades most
+      // voxels of a frame; each brick access is a cache line or two in a table
+      // of MB, and the insert's voxel loop waits on memory).
+      const bool nibble_stays = s.free_seq == 0 && s.count >= kNibbleSaturated;
       s.count += n;
       if (s.free_seq != 0) s.first_seq = seq;  // back after being carved: a new presence
       s.hit_seq = seq;
       s.free_seq = 0;
       if (above_free && seq > s.above_free_seq) s.above_free_seq = seq;
       for (int a = 0; a < 3; ++a) s.sum_cm[a] += s_cm[a];
+      if (nibble_stays) return Status::kOk;
       BrickSlot* b = brick_of_voxel(k);
       if (b != nullptr) set_nibble(b, k, s.count);
       return Status::kOk;
@@ -211,6 +217,8 @@ Status VoxelGrid::remove(const VoxelKey& k, std::uint32_t n, const std::int32_t 
   s.count -= n;
   for (int a = 0; a < 3; ++a) s.sum_cm[a] -= s_cm[a];
   if (s.count != 0) {
+    // Unchanged nibble (as in add): carved (0 before and after) or still saturated.
+    if (s.free_seq != 0 || s.count >= kNibbleSaturated) return Status::kOk;
     BrickSlot* b = brick_of_voxel(k);
     if (b != nullptr) set_nibble(b, k, effective_count(s));
     return Status::kOk;

@@ -5,6 +5,7 @@
 // uses the plain calls, slot by slot.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -38,6 +39,52 @@ void expect_same_slots(const VoxelGrid& a, const VoxelGrid& b, int step) {
     ASSERT_EQ(x.above_free_seq, y.above_free_seq) << "step " << step << " slot " << i;
     ASSERT_EQ(x.first_seq, y.first_seq) << "step " << step << " slot " << i;
   }
+}
+
+TEST(VoxelGridMarks, NibbleMirrorsTheSaturatedEffectiveCountThroughAddRemoveAndCarve) {
+  // add() and remove() skip the brick when the nibble cannot change (saturated
+  // and not carved, or carved): random sequences on a few voxels whose counts
+  // wander around 15, with carving and re-hits, checked after every step.
+  GridUnderTest g;
+  std::mt19937 rng(21);
+  const VoxelKey keys[4] = {{3, 4, 5}, {4, 4, 5}, {-9, 2, 7}, {3, 4, 6}};
+  std::uint32_t count[4] = {0, 0, 0, 0};
+  const std::int32_t sum[3] = {0, 0, 0};
+  std::uint32_t seq = 1, checked_saturated = 0, checked_carved = 0;
+  for (int step = 0; step < 6000; ++step) {
+    const int v = static_cast<int>(rng() % 4);
+    const auto op = static_cast<std::uint32_t>(rng() % 10), n = static_cast<std::uint32_t>(1 + rng() % 4);
+    ++seq;
+    if (op < 5) {
+      ASSERT_EQ(g.grid.add(keys[v], n, sum, seq, false), Status::kOk);
+      count[v] += n;
+    } else if (op < 9 && count[v] > 0) {
+      const std::uint32_t m = n < count[v] ? n : count[v];
+      ASSERT_EQ(g.grid.remove(keys[v], m, sum), Status::kOk);
+      count[v] -= m;
+    } else if (count[v] > 0) {
+      EXPECT_TRUE(g.grid.carve(keys[v], seq));
+    }
+    // Keep the counts near the saturation point (both sides of 15).
+    if (count[v] > 24) {
+      ASSERT_EQ(g.grid.remove(keys[v], count[v] - 10, sum), Status::kOk);
+      count[v] = 10;
+    }
+    for (int i = 0; i < 4; ++i) {
+      const VoxelSlot* s = g.grid.find(keys[i]);
+      ASSERT_EQ(s != nullptr, count[i] > 0) << "step " << step;
+      if (s == nullptr) continue;
+      ASSERT_EQ(s->count, count[i]);
+      const BrickSlot* b = g.grid.find_brick(keys[i]);
+      ASSERT_NE(b, nullptr);
+      const std::uint32_t eff = VoxelGrid::effective_count(*s);
+      ASSERT_EQ(brick_nibble(*b, keys[i]), std::min(eff, kNibbleSaturated)) << "step " << step << " voxel " << i;
+      checked_saturated += eff >= kNibbleSaturated ? 1u : 0u;
+      checked_carved += s->free_seq != 0 ? 1u : 0u;
+    }
+  }
+  EXPECT_GT(checked_saturated, 1000u);
+  EXPECT_GT(checked_carved, 1000u);
 }
 
 TEST(VoxelGridMarks, FusedMarksEqualAddThenMarkAboveFree) {
