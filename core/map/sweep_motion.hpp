@@ -82,7 +82,8 @@ class SweepDeskew {
 /// same second order. The map is evaluated at a return's firing time and
 /// reused for the returns fired within hold_s of that time; a Velodyne fires
 /// its 32 lasers within 37 us and sends them in that order, so one
-/// evaluation serves a firing or more. That leaves 9 multiplies and 9 adds
+/// evaluation serves from half a firing (a 0.6 rad/s corner: 22 us) to
+/// several (driving straight: 185 us). That leaves 9 multiplies and 9 adds
 /// per return where the de-skew and the rotation took about 53 operations
 /// (the largest part of the insert's per-point pass, docs/map.md).
 ///
