@@ -22,6 +22,7 @@ enum ScratchFlag : std::uint32_t {
   kScratchRefused = 1u,         ///< the grid refused the voxel (full policy)
   kScratchFovInside = 2u,       ///< a point of the voxel had field of view above it (beyond-paper (b))
   kScratchFovEdge = 4u,         ///< a point of the voxel lay at the top beam's edge
+  kScratchStored = 8u,          ///< added to the grid (its slot's hit_seq is this frame's)
 };
 
 struct ScratchEntry {

@@ -390,6 +390,7 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
       rep.refused_by_grid += e.count;
       continue;
     }
+    e.flags |= kScratchStored;
     // |k - origin_key| <= max_range / voxel + 1 <= 6001 (init's limits): fits int16.
     const std::int16_t dk[3] = {static_cast<std::int16_t>(k.x - rec.origin_key.x),
                                 static_cast<std::int16_t>(k.y - rec.origin_key.y),
@@ -434,6 +435,12 @@ void SlidingWindowMap::retire_transient_returns(std::uint32_t seq, InsertReport*
     const Eigen::Vector3d c(k.x * params_.voxel_size_m + half, k.y * params_.voxel_size_m + half,
                             k.z * params_.voxel_size_m + half);
     if ((c - f.origin_m).squaredNorm() > max_r2) continue;
+    // A voxel the frame just stored hit again has hit_seq == seq, not f.seq: no
+    // transient. The grouping table still holds that frame's voxels (in L2),
+    // which spares most records the grid's slot and brick (random lines of MB
+    // tables): static surfaces near the sensor are hit frame after frame.
+    const ScratchEntry* now = group_.find(pack_voxel_key(k));
+    if (now != nullptr && (now->flags & kScratchStored) != 0) continue;
     if (grid_.retire_transient(k, f.seq, params_.transient_max_span_frames, seq)) ++rep->retired_transient;
   }
 }
