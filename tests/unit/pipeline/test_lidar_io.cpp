@@ -254,6 +254,9 @@ TEST(PipelineConfig, ModeOverridesAndUnknownKeys) {
       << err.to_string();
   EXPECT_FALSE(p.map.motion_compensation);
   EXPECT_EQ(p.map.max_point_time_s, 0.2);
+  EXPECT_EQ(p.map.deskew_hold_error_m, 0.002);  // the default
+  ASSERT_TRUE(parse_pipeline_config("map: {deskew_hold_error_m: 0}\n", "h.yaml", &p, &cap, &err)) << err.to_string();
+  EXPECT_EQ(p.map.deskew_hold_error_m, 0.0);
   EXPECT_TRUE(p.map.unobserved_requires_grounded_column);
   ASSERT_TRUE(parse_pipeline_config(
       "map: {unobserved_requires_grounded_column: false, grounded_column_foot_m: 2.5, grounded_column_max_gap_voxels: 6}\n",
@@ -331,6 +334,11 @@ TEST(PipelineConfig, ModeOverridesAndUnknownKeys) {
   ASSERT_TRUE(parse_pipeline_config("map: {max_point_time_s: 2}\n", "t.yaml", &p, &cap, &err));
   ASSERT_NE(map_params_problem(p.map), nullptr);  // what skyray run reports before it starts
   EXPECT_NE(std::string(map_params_problem(p.map)).find("max_point_time_s"), std::string::npos);
+  err = ParseError();
+  ASSERT_TRUE(parse_pipeline_config("map: {max_point_time_s: 0.25, deskew_hold_error_m: 0.5}\n", "h.yaml", &p, &cap,
+                                    &err));
+  ASSERT_NE(map_params_problem(p.map), nullptr);
+  EXPECT_NE(std::string(map_params_problem(p.map)).find("deskew_hold_error_m"), std::string::npos);
   err = ParseError();
   EXPECT_FALSE(parse_pipeline_config("map: {stepm: 1}\n", "q.yaml", &p, &cap, &err));
   EXPECT_EQ(err.field, "map.stepm");
