@@ -86,20 +86,15 @@ SKYRAY_ALWAYS_INLINE PackedPoint pack_point(const Eigen::Matrix3d& r, double x, 
   return PackedPoint{to_cm16(rx), to_cm16(ry), to_cm16(rz)};
 }
 
-/// Motion compensation of a frame's returns (sweep_motion.hpp): off for a
-/// rigid sweep (no firing times, or MapParams::motion_compensation false).
-struct FrameDeskew {
+/// A frame's firing times as motion compensation reads them
+/// (sweep_motion.hpp): off for a rigid sweep (no firing times, or
+/// MapParams::motion_compensation false).
+struct FrameTiming {
   const float* times = nullptr;
   double max_abs_s = 0.0;
-  SweepDeskew deskew;           ///< carving's beams: origin and direction at the firing time
-  SweepMapTransform to_map_cm;  ///< stored returns: de-skew, rotation and cm scale in one map
-  FrameDeskew(const LidarFrameInput& in, const MapParams& p, const Eigen::Matrix3d& r)
+  FrameTiming(const LidarFrameInput& in, const MapParams& p)
       : times(p.motion_compensation && !in.point_time_s.empty() ? in.point_time_s.data() : nullptr),
-        max_abs_s(p.max_point_time_s),
-        deskew(in.motion),
-        to_map_cm(r, in.motion, 100.0,
-                  SweepMapTransform::hold_for_error_s(in.motion, p.deskew_hold_error_m, p.max_range_m,
-                                                      p.max_point_time_s)) {}
+        max_abs_s(p.max_point_time_s) {}
   bool on() const { return times != nullptr; }
   /// Firing time of return i, false when unusable (NaN, or beyond the bound
   /// that keeps a moved return inside the packable range).
@@ -108,6 +103,18 @@ struct FrameDeskew {
     *dt_s = dt;
     return std::fabs(dt) <= max_abs_s;  // false for NaN
   }
+};
+
+/// The stored returns' motion compensation: de-skew, rotation and cm scale in
+/// one map per firing time (carving casts its beams with SweepDeskew instead,
+/// and keeps this object off its stack frame).
+struct FrameDeskew : FrameTiming {
+  SweepMapTransform to_map_cm;
+  FrameDeskew(const LidarFrameInput& in, const MapParams& p, const Eigen::Matrix3d& r)
+      : FrameTiming(in, p),
+        to_map_cm(r, in.motion, 100.0,
+                  SweepMapTransform::hold_for_error_s(in.motion, p.deskew_hold_error_m, p.max_range_m,
+                                                      p.max_point_time_s)) {}
   enum class Verdict : std::uint8_t { kKeep, kBadTime, kOutOfRange };
   /// Return i (x, y, z as measured, within max_range_m) moved into the sweep
   /// start's frame, rotated into the map's and packed into *out. A return the
@@ -548,7 +555,8 @@ void SlidingWindowMap::carve_frame(const LidarFrameInput& in, std::uint32_t seq,
   // A different phase each frame: over a few frames the subsample covers every
   // beam direction instead of the same sparse fan (coverage matters more than count).
   const std::size_t phase = stride > 1 ? (std::size_t{seq} * 7919u) % stride : 0u;
-  const FrameDeskew dsk(in, params_, r);
+  const FrameTiming dsk(in, params_);
+  const SweepDeskew deskew(in.motion);
   for (std::size_t i = phase; i < in.points.size(); i += stride) {
     const LidarPoint& lp = in.points[i];
     const Eigen::Vector3d d(lp.x_m, lp.y_m, lp.z_m);
@@ -563,8 +571,8 @@ void SlidingWindowMap::carve_frame(const LidarFrameInput& in, std::uint32_t seq,
       // The beam as it was fired: from where the sensor was, along its direction then.
       double dt = 0.0;
       if (!dsk.time_of(i, &dt)) continue;
-      const Eigen::Vector3d u = dsk.deskew.rotate(d, dt);
-      visits += carve_beam(t + r * dsk.deskew.origin(dt), r * (u / u.norm()), len, seq);
+      const Eigen::Vector3d u = deskew.rotate(d, dt);
+      visits += carve_beam(t + r * deskew.origin(dt), r * (u / u.norm()), len, seq);
     }
     ++beams;
   }
