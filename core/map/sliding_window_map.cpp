@@ -14,13 +14,11 @@ namespace {
 
 bool finite3(double x, double y, double z) { return std::isfinite(x) && std::isfinite(y) && std::isfinite(z); }
 
-std::int16_t to_cm16(double v_m) {
-  // |v| <= max_range_m <= 300 m (checked in init), so the cast cannot overflow.
-  return static_cast<std::int16_t>(fast_round(v_m * 100.0));
-}
-
-/// A coordinate already in cm, |v| <= 100 max_range_m <= 30000, to int16.
+/// A coordinate already in cm, |v| <= 100 max_range_m <= 30000 (max_range_m
+/// <= 300 m, checked in init), to int16: the cast cannot overflow.
 std::int16_t cm16_of(double v_cm) { return static_cast<std::int16_t>(fast_round(v_cm)); }
+
+std::int16_t to_cm16(double v_m) { return cm16_of(v_m * 100.0); }
 
 /// Validated, renormalised rotation; false when the quaternion is unusable.
 bool usable_rotation(const Eigen::Quaterniond& q, double tol, Eigen::Matrix3d* r) {
