@@ -102,22 +102,32 @@ inline std::uint32_t frame_voxel_records(std::uint32_t count, const std::int32_t
 
 /// Writes the n = frame_voxel_records() records of one voxel: count and sums
 /// spread evenly (exact totals; evict subtracts every record, so how a voxel's
-/// totals are split between its records does not matter).
-inline void frame_voxel_split(const std::int16_t dk[3], std::uint32_t count, const std::int32_t sum_cm[3],
+/// totals are split between its records does not matter). dk is the voxel key
+/// minus the frame's origin key, each within int16 (insert_frame's range limit).
+/// It comes in as 32-bit values, not an int16 array: insert_frame's int16
+/// array on the stack was written with three 2-byte stores and read back by a
+/// 4-byte load, a failed store forward on every voxel of every frame (5 % of
+/// insert_frame's samples in perf, session 26).
+inline void frame_voxel_split(const VoxelKey& dk, std::uint32_t count, const std::int32_t sum_cm[3],
                               std::uint32_t n, FrameVoxel* out) {
+  // Field by field from the 32-bit values: through a local int16 array gcc -O2
+  // still built the record on the stack and copied it with the same 4-byte load.
+  const auto set_key = [&dk](FrameVoxel* v) {
+    v->dk[0] = static_cast<std::int16_t>(dk.x);
+    v->dk[1] = static_cast<std::int16_t>(dk.y);
+    v->dk[2] = static_cast<std::int16_t>(dk.z);
+  };
   if (n == 1) {  // nearly every voxel: no runtime divisions (four per record below)
     FrameVoxel& v = out[0];
-    for (int a = 0; a < 3; ++a) {
-      v.dk[a] = dk[a];
-      v.sum_cm[a] = static_cast<std::uint16_t>(sum_cm[a]);
-    }
+    set_key(&v);
+    for (int a = 0; a < 3; ++a) v.sum_cm[a] = static_cast<std::uint16_t>(sum_cm[a]);
     v.count = static_cast<std::uint16_t>(count);
     return;
   }
   for (std::uint32_t i = 0; i < n; ++i) {
     FrameVoxel& v = out[i];
+    set_key(&v);
     for (int a = 0; a < 3; ++a) {
-      v.dk[a] = dk[a];
       const auto s = static_cast<std::uint32_t>(sum_cm[a]);
       v.sum_cm[a] = static_cast<std::uint16_t>(s / n + (i < s % n ? 1u : 0u));
     }

@@ -397,9 +397,7 @@ InsertReport SlidingWindowMap::insert_frame(const LidarFrameInput& in) {
     }
     e.flags |= kScratchStored;
     // |k - origin_key| <= max_range / voxel + 1 <= 6001 (init's limits): fits int16.
-    const std::int16_t dk[3] = {static_cast<std::int16_t>(k.x - rec.origin_key.x),
-                                static_cast<std::int16_t>(k.y - rec.origin_key.y),
-                                static_cast<std::int16_t>(k.z - rec.origin_key.z)};
+    const VoxelKey dk{k.x - rec.origin_key.x, k.y - rec.origin_key.y, k.z - rec.origin_key.z};
     frame_voxel_split(dk, e.count, e.sum_cm, n_rec, out + n_vox);
     n_vox += n_rec;
     n_points += e.count;

@@ -34,8 +34,7 @@ TEST(FrameVoxelSplit, SpreadsCountAndSumsExactlyOverRecordsOf16Bits) {
   const std::uint32_t n = frame_voxel_records(count, sums);
   EXPECT_EQ(n, 27u);  // ceil(1750000 / 65535): the x sum decides, not the count (2)
   std::vector<FrameVoxel> rec(n);
-  const std::int16_t dk[3] = {-3, 7, 1};
-  frame_voxel_split(dk, count, sums, n, rec.data());
+  frame_voxel_split(VoxelKey{-3, 7, 1}, count, sums, n, rec.data());
   std::uint64_t c = 0, s[3] = {0, 0, 0};
   for (const FrameVoxel& v : rec) {
     EXPECT_EQ(v.dk[0], -3);
